@@ -1,0 +1,59 @@
+# bagpick: `make demo` runs the main job, `make test` runs every test. Both set up first.
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+REPO := $(abspath .)
+VENV ?= $(REPO)/.venv
+PY := $(VENV)/bin/python
+WS := $(REPO)/catkin_ws
+CATKIN_BUILD ?= $(WS)/build
+CATKIN_DEVEL ?= $(WS)/devel
+# Semicolon list to build a subset (e.g. PKGS="bag_msgs;bag_sim"); empty = all.
+PKGS ?=
+BAGPICK_REAL_DATA ?= $(abspath $(REPO)/../shared/data/real)
+export BAGPICK_REAL_DATA
+# ROS lives in /usr/bin/python3; pyenv's python3 must not shadow it (DESIGN.md gotchas).
+export PATH := $(VENV)/bin:/usr/bin:/bin:$(PATH)
+ENV := $(REPO)/scripts/ros_env.sh $(CATKIN_DEVEL)
+JOBS ?= 2
+
+.PHONY: setup deps build test test-build test-cpp test-py demo bench clean
+
+setup: deps build
+
+deps:
+	./docker/install_deps.sh
+
+build: deps
+	cd $(WS) && catkin_make -j$(JOBS) --build $(CATKIN_BUILD) \
+	  -DCATKIN_DEVEL_PREFIX=$(CATKIN_DEVEL) \
+	  -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+	  -DCATKIN_WHITELIST_PACKAGES="$(PKGS)" -DCATKIN_ENABLE_TESTING=ON
+
+test-build: build
+	cd $(WS) && catkin_make -j$(JOBS) --build $(CATKIN_BUILD) tests
+
+# gtests and rostests through catkin; then python cores with pytest; fails if any
+# test fails or if no test ran at all.
+test-cpp: test-build
+	rm -rf $(CATKIN_BUILD)/test_results
+	$(ENV) bash -c 'cd $(WS) && catkin_make -j1 --build $(CATKIN_BUILD) run_tests' | tail -n 40
+	$(ENV) python3 $(REPO)/scripts/check_test_results.py $(CATKIN_BUILD)/test_results
+
+# Python unit tests live in <pkg>/test/unit/test_*.py and tests/unit/test_*.py
+# (rostest nodes elsewhere, so pytest never needs a ROS master). pytest exits 5 when
+# nothing was collected, which fails the target.
+PYTEST_DIRS = $(shell find $(WS)/src $(REPO)/tests -type d -name unit -path '*test*/unit' 2>/dev/null)
+test-py: build
+	$(ENV) $(PY) -m pytest -q -p no:cacheprovider $(PYTEST_DIRS)
+
+test: test-cpp test-py
+	@echo "make test: all tests passed"
+
+demo: build
+	$(ENV) $(PY) $(REPO)/scripts/demo.py
+
+bench: build
+	$(ENV) $(PY) $(REPO)/scripts/bench.py
+
+clean:
+	rm -rf $(CATKIN_BUILD) $(CATKIN_DEVEL) results/bench results/demo

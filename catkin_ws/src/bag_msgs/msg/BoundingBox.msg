@@ -1,0 +1,8 @@
+# One detected bag in image pixels (darknet_ros field layout).
+float64 probability
+int64 xmin
+int64 ymin
+int64 xmax
+int64 ymax
+int16 id
+string Class

@@ -1,0 +1,6 @@
+# One suction grasp candidate on the bag surface, in header.frame_id of the owning array.
+geometry_msgs/Point position
+geometry_msgs/Vector3 normal      # unit surface normal, pointing toward the camera
+geometry_msgs/Quaternion orientation  # eq. 4-6: rotation taking the camera y-axis onto the normal
+float64 score                     # strategy error (lower is better): rad for NE/ZE, unitless for ASCC
+int32 neighbours                  # points in the r_q sphere (eq. 8's k)
