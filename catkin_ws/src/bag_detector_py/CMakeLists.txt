@@ -1,0 +1,16 @@
+cmake_minimum_required(VERSION 3.10)
+project(bag_detector_py)
+
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+
+catkin_install_python(PROGRAMS
+  scripts/detector_node scripts/train scripts/bench scripts/voc_annotation scripts/kmeans
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY model_data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/detector_node.test)
+endif()
