@@ -18,7 +18,7 @@ TINY_CHANNELS = (16, 32, 64, 128, 256, 512, 1024)
 def conv_bn(cin, cout, k):
     return nn.Sequential(
         nn.Conv2d(cin, cout, k, 1, k // 2, bias=False),
-        nn.BatchNorm2d(cout, momentum=0.03, eps=1e-4),
+        nn.BatchNorm2d(cout, momentum=0.1, eps=1e-4),
         nn.LeakyReLU(0.1, inplace=True))
 
 
