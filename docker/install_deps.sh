@@ -12,13 +12,13 @@ APT_PACKAGES=(
   build-essential cmake pkg-config
   ros-core-dev libroscpp-dev python3-rospy catkin python3-catkin-pkg python3-rospkg
   libnodeletlib-dev libnodeletlib-tools pluginlib-dev
-  libpcl-dev libpcl-ros-dev libpcl-conversions-dev
+  libpcl-dev libpcl-ros-dev libpcl-conversions-dev pcl-ros-tools
   libmessage-filters-dev python3-message-filters
   liborocos-kdl-dev libkdl-parser-dev liburdf-dev liburdfdom-dev
   libtf2-ros-dev python3-tf2-ros libtf2-eigen-dev libtf2-geometry-msgs-dev python3-tf2-geometry-msgs
   libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libtrajectory-msgs-dev
   python3-std-msgs python3-geometry-msgs python3-sensor-msgs
-  libeigen3-dev
+  libeigen3-dev nlohmann-json3-dev
   python3-rosbag librosbag-dev python3-rostest librostest-dev ros-message-generation ros-message-runtime
   python3-genmsg python3-genpy python3-gencpp
   python3-cv-bridge python3-opencv python3-numpy python3-yaml python3-venv python3-pytest
