@@ -1,0 +1,12 @@
+cmake_minimum_required(VERSION 3.10)
+project(bag_sim)
+
+find_package(catkin REQUIRED COMPONENTS bag_msgs)
+catkin_python_setup()
+catkin_package(CATKIN_DEPENDS bag_msgs)
+
+catkin_install_python(PROGRAMS
+  scripts/make_dataset scripts/render scripts/oracle_node scripts/write_rosbag
+  scripts/scene_publisher scripts/bench_render.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
