@@ -256,8 +256,10 @@ def _shade(scene, loc, prim, uv, pts_w, view_w, shadows):
     return amb + direct, n, obj, part
 
 
-def render(scene, cam, seed=0, noise=True, physics=None, shadows=True):
-    """Renders one D435 frame of `scene` (see Frame). Same seed -> same frame."""
+def render(scene, cam, seed=0, noise=True, physics=None, shadows=True, depth=True):
+    """Renders one D435 frame of `scene` (see Frame). Same seed -> same frame.
+    noise=False: ideal depth and colour; depth=False: skip the depth model (colour only,
+    depth/points are then the ideal values)."""
     phys = (physics or load_physics())["d435"]
     rng = np.random.default_rng([int(seed), 2718])
     H, W = cam.height, cam.width
@@ -299,7 +301,7 @@ def render(scene, cam, seed=0, noise=True, physics=None, shadows=True):
             c2[h2], _, _, _ = _shade(scene, loc, prim2[h2], uv2[h2], pw2, view[ti[h2]], False)
         a = transp[ti][:, None]
         col[ti] = (1 - a) * col[ti] + a * c2 * np.asarray(oa["albedo"][obj[ti]]) * 1.1
-        if noise:
+        if noise and depth:
             u = rng.uniform(size=len(ti))
             drop = u < phys["transparent_dropout"]
             through = (~drop) & (u < phys["transparent_dropout"] + phys["transparent_passthrough"])
@@ -307,7 +309,7 @@ def render(scene, cam, seed=0, noise=True, physics=None, shadows=True):
             zt[drop] = np.nan
             zt[through] = np.where(hit2[through], t2[through], np.nan)
             z[ti] = zt
-    if noise:
+    if noise and depth:
         cosi = np.abs(np.einsum("ij,ij->i", np.nan_to_num(normal_w), view))
         a0, a1 = phys["slope_dropout_start_deg"], phys["slope_dropout_full_deg"]
         u = rng.random(N, dtype=np.float32)
@@ -336,6 +338,7 @@ def render(scene, cam, seed=0, noise=True, physics=None, shadows=True):
         z = zi.ravel()
         z = np.round(z / cam.depth_unit) * cam.depth_unit
         z[(z < cam.min_depth) | (z > cam.max_depth)] = np.nan
+    if noise:
         col += phys["color_noise"] * _colour_noise(rng, N)
     rgb = _GAMMA_LUT[(np.clip(np.nan_to_num(col), 0, 1) * 4095).astype(np.int32)].reshape(H, W, 3)
     depth = z.astype(np.float32).reshape(H, W)
