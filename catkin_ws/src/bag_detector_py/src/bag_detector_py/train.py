@@ -111,6 +111,8 @@ def build_parser():
     p.add_argument("--epochs", type=int, default=250)
     p.add_argument("--batch-size", type=int, default=16)
     p.add_argument("--lr", type=float, default=1e-4, help="Adam learning rate (paper: 1e-4)")
+    p.add_argument("--lr-schedule", choices=("constant", "cosine"), default="constant",
+                   help="constant (paper) or cosine decay to lr/20 over --epochs")
     p.add_argument("--input-size", type=int, default=320)
     p.add_argument("--width", type=float, default=0.375, help="channel multiplier of tiny-YOLOv3")
     p.add_argument("--val-fraction", type=float, default=0.15)
@@ -170,6 +172,12 @@ def main(argv=None):
     model = TinyYolo(nc, 3, a.width).to(device)
     opt = torch.optim.Adam(model.parameters(), lr=a.lr)
     loss_fn = YoloLoss(anchors, nc, a.input_size)
+
+    def lr_at(ep):
+        if a.lr_schedule == "constant":
+            return a.lr
+        f = (ep - 1) / max(1, a.epochs - 1)
+        return a.lr * (0.05 + 0.95 * 0.5 * (1 + np.cos(np.pi * f)))
     history, best_val, start_epoch = [], float("inf"), 0
     if state:
         model.load_state_dict(state["model"])
@@ -185,6 +193,8 @@ def main(argv=None):
     epoch = start_epoch
     for epoch in range(start_epoch + 1, a.epochs + 1):
         model.train()
+        for g in opt.param_groups:
+            g["lr"] = lr_at(epoch)
         tot, n, parts_sum = 0.0, 0, {}
         nb = (len(train_s) + a.batch_size - 1) // a.batch_size
         bar = tqdm(batches(train_s, a.batch_size, rng, augment=not a.no_augment, aug_cfg=aug), total=nb,
@@ -201,7 +211,7 @@ def main(argv=None):
             bar.set_postfix(loss="%.3f" % (tot / n))
         train_loss = tot / max(n, 1)
         val_loss = eval_loss(model, val_s, loss_fn, device, a.batch_size)
-        rec = {"epoch": epoch, "train_loss": train_loss, "val_loss": val_loss,
+        rec = {"epoch": epoch, "lr": lr_at(epoch), "train_loss": train_loss, "val_loss": val_loss,
                "train_parts": {k: v / max(n, 1) for k, v in parts_sum.items()},
                "time_s": prior_time + time.time() - t0, "val_map50": None, "val_map50_95": None}
         out_of_time = a.max_minutes > 0 and (time.time() - t0) / 60.0 >= a.max_minutes

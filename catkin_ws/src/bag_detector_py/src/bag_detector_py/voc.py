@@ -44,21 +44,26 @@ def _text(node, tag, path):
 
 
 def parse_voc_xml(xml_path, image_dir=None):
-    """Parse one LabelImg XML file. The image is looked up next to the XML (or in
-    ``image_dir``) by the ``<filename>`` tag, falling back to the XML's stem."""
+    """Parse one LabelImg XML file. The image is looked up by its ``<filename>`` in
+    ``image_dir``, next to the XML, in a sibling ``images``/``JPEGImages`` folder, then at
+    ``<path>``; finally by the XML's stem with a usual image extension."""
     try:
         root = ET.parse(xml_path).getroot()
     except ET.ParseError as e:
         raise AnnotationError("%s: not valid XML (%s)" % (xml_path, e))
     if root.tag != "annotation":
         raise AnnotationError("%s: root element is <%s>, expected <annotation>" % (xml_path, root.tag))
-    folder = image_dir or os.path.dirname(os.path.abspath(xml_path))
-    fname = root.findtext("filename")
-    candidates = []
-    if fname:
-        candidates.append(os.path.join(folder, os.path.basename(fname.strip())))
+    xml_dir = os.path.dirname(os.path.abspath(xml_path))
+    parent = os.path.dirname(xml_dir)
+    folders = ([image_dir] if image_dir else []) + [xml_dir, os.path.join(parent, "images"),
+                                                    os.path.join(parent, "JPEGImages")]
     stem = os.path.splitext(os.path.basename(xml_path))[0]
-    candidates += [os.path.join(folder, stem + e) for e in IMAGE_EXTS]
+    fname = (root.findtext("filename") or "").strip()
+    candidates = [os.path.join(d, os.path.basename(fname)) for d in folders] if fname else []
+    path_tag = (root.findtext("path") or "").strip()
+    if path_tag:
+        candidates.append(path_tag)
+    candidates += [os.path.join(d, stem + e) for d in folders for e in IMAGE_EXTS]
     image_path = next((c for c in candidates if os.path.isfile(c)), candidates[0])
     size = root.find("size")
     if size is None:
@@ -79,14 +84,15 @@ def parse_voc_xml(xml_path, image_dir=None):
 
 def load_voc_folder(folder, image_dir=None):
     """All annotations of a LabelImg folder, sorted by file name. XML files may sit in
-    ``folder`` or in ``folder/Annotations`` (VOC layout, images in ``JPEGImages``)."""
-    xml_dir = folder
-    if os.path.isdir(os.path.join(folder, "Annotations")):
-        xml_dir = os.path.join(folder, "Annotations")
-        if image_dir is None and os.path.isdir(os.path.join(folder, "JPEGImages")):
-            image_dir = os.path.join(folder, "JPEGImages")
-    if not os.path.isdir(xml_dir):
+    ``folder`` itself, in ``folder/Annotations`` (VOC: images in ``JPEGImages``) or in
+    ``folder/annotations`` (bag_sim's make_dataset: images in ``images``)."""
+    if not os.path.isdir(folder):
         raise AnnotationError("annotation folder %s does not exist" % folder)
+    xml_dir = folder
+    for sub in ("Annotations", "annotations"):
+        if os.path.isdir(os.path.join(folder, sub)):
+            xml_dir = os.path.join(folder, sub)
+            break
     files = sorted(f for f in os.listdir(xml_dir) if f.endswith(".xml"))
     if not files:
         raise AnnotationError("no .xml annotations in %s" % xml_dir)

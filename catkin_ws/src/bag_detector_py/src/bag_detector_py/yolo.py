@@ -102,9 +102,8 @@ class YOLO:
             raise InputImageError("image must be uint8, got %s" % image.dtype)
 
     @torch.inference_mode()
-    def detect_image(self, image):
-        """image: HxWx3 uint8 RGB. Returns a list of dicts
-        ``{xmin, ymin, xmax, ymax, probability, id, Class}`` in image pixels, best first."""
+    def detect_array(self, image, score_threshold=None):
+        """HxWx3 uint8 RGB -> (M,6) float array ``x1 y1 x2 y2 score cls`` in image pixels."""
         self.check_image(image)
         h, w = image.shape[:2]
         t0 = time.perf_counter()
@@ -116,21 +115,21 @@ class YOLO:
             torch.cuda.synchronize()
         pred = pred.cpu().numpy()
         t2 = time.perf_counter()
-        det = unletterbox(filter_detections(pred, self.score_threshold, self.nms_threshold), s, pad, w, h)
+        thr = self.score_threshold if score_threshold is None else score_threshold
+        det = unletterbox(filter_detections(pred, thr, self.nms_threshold), s, pad, w, h)
         t3 = time.perf_counter()
         self.last_timing = {"preprocess": t1 - t0, "network": t2 - t1, "nms": t3 - t2}
+        return det
+
+    def detect_image(self, image):
+        """image: HxWx3 uint8 RGB. Returns a list of dicts
+        ``{xmin, ymin, xmax, ymax, probability, id, Class}`` in image pixels, best first."""
         out = []
-        for x1, y1, x2, y2, score, c in det:
+        for x1, y1, x2, y2, score, c in self.detect_array(image):
             out.append({"xmin": int(round(x1)), "ymin": int(round(y1)), "xmax": int(round(x2)),
                         "ymax": int(round(y2)), "probability": float(score), "id": int(c),
                         "Class": self.class_names[int(c)]})
         return out
-
-    def detect_array(self, image):
-        """Like detect_image but returns the raw (M,6) float array ``x1 y1 x2 y2 score cls``."""
-        d = self.detect_image(image)
-        return np.array([[b["xmin"], b["ymin"], b["xmax"], b["ymax"], b["probability"], b["id"]] for b in d],
-                        np.float64).reshape(-1, 6)
 
 
 def draw_detections(image, detections, color=(255, 0, 0)):

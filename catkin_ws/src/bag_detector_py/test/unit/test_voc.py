@@ -65,3 +65,15 @@ def test_errors(tmp_path):
 def test_package_classes_file():
     here = os.path.dirname(os.path.abspath(__file__))
     assert read_classes(os.path.join(here, "..", "..", "model_data", "bag_classes.txt")) == ["bag"]
+
+
+def test_bag_sim_layout(tmp_path):
+    """make_dataset writes annotations/ and images/ side by side."""
+    (tmp_path / "annotations").mkdir()
+    (tmp_path / "images").mkdir()
+    (tmp_path / "images" / "000000.jpg").write_bytes(b"x")
+    (tmp_path / "annotations" / "000000.xml").write_text(
+        LABELIMG_XML.replace("IMG_0001.jpg", "000000.jpg").replace("/home/user/photos/", "/elsewhere/"))
+    anns = load_voc_folder(str(tmp_path))
+    assert anns[0].image_path == str(tmp_path / "images" / "000000.jpg")
+    assert len(anns[0].boxes) == 2
