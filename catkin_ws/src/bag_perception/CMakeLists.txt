@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.10)
+project(bag_perception)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib sensor_msgs geometry_msgs message_filters
+  pcl_conversions tf2 tf2_ros tf2_geometry_msgs bag_msgs)
+find_package(PCL REQUIRED COMPONENTS common io search kdtree features filters sample_consensus segmentation)
+find_package(Eigen3 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES bag_perception_core bag_perception_nodelets
+  CATKIN_DEPENDS roscpp nodelet sensor_msgs geometry_msgs bag_msgs
+  DEPENDS PCL)
+
+# --- ROS-free core: PCL + Eigen only ---------------------------------------------
+add_library(bag_perception_core
+  src/core/types.cpp
+  src/core/preprocess.cpp
+  src/core/normals.cpp
+  src/core/strategies.cpp
+  src/core/box_grasp.cpp
+  src/core/grasp.cpp
+  src/core/orientation.cpp
+  src/core/parameters.cpp
+  src/core/report.cpp)
+target_include_directories(bag_perception_core PUBLIC include ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+target_compile_definitions(bag_perception_core PUBLIC ${PCL_DEFINITIONS})
+target_link_libraries(bag_perception_core PUBLIC ${PCL_LIBRARIES} nlohmann_json::nlohmann_json)
+
+add_executable(grasp_cli src/tools/grasp_cli.cpp)
+target_link_libraries(grasp_cli bag_perception_core)
+
+add_executable(pipeline_bench src/tools/pipeline_bench.cpp)
+target_link_libraries(pipeline_bench bag_perception_core)
+
+# --- thin ROS wrapper: nodelets ---------------------------------------------------
+add_library(bag_perception_nodelets
+  src/ros/conversions.cpp
+  src/ros/ros_parameters.cpp
+  src/ros/preprocess_nodelet.cpp
+  src/ros/grasp_nodelet.cpp)
+target_include_directories(bag_perception_nodelets PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(bag_perception_nodelets bag_perception_core ${catkin_LIBRARIES})
+add_dependencies(bag_perception_nodelets ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS bag_perception_core bag_perception_nodelets grasp_cli pipeline_bench
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  # Core gtests link only the core (no ROS master, no roscpp).
+  catkin_add_gtest(test_core
+    test/main.cpp
+    test/test_orientation.cpp
+    test/test_synthetic.cpp
+    test/test_real_captures.cpp
+    test/test_box_grasp.cpp
+    test/test_parameters.cpp)
+  target_link_libraries(test_core bag_perception_core)
+  target_compile_definitions(test_core PRIVATE
+    BAGPICK_DEFAULT_REAL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/real")
+
+  add_rostest(test/nodelets_pipeline.test ARGS cloud:=table_scene_mug_stereo_textured)
+  add_rostest(test/nodelets_pipeline.test ARGS cloud:=milk_cartoon_all_small_clorox)
+  add_rostest(test/nodelets_bad_input.test)
+  add_rostest(test/nodelets_yolo_box.test)
+endif()

@@ -1,0 +1,60 @@
+// Preprocessing of the paper ("Preprocessing"): table removal by RANSAC, 5 mm voxel
+// grid, keep the points nearest the camera, Euclidean clustering (eq. 1), largest cluster.
+#pragma once
+
+#include <string>
+
+#include "bag_perception/types.h"
+
+namespace bag_perception {
+
+struct PreprocessConfig {
+  // RANSAC table plane: inlier band (m) and iterations.
+  double plane_distance_threshold = 0.01;
+  int plane_max_iterations = 200;
+  // RANSAC fits on every n-th valid point (inliers are still counted on all points).
+  // The plane of a 300k-point table is fixed by far fewer samples; 1 = use all.
+  int plane_fit_stride = 4;
+  // A plane is accepted as the table only if it holds this fraction of the valid points.
+  double min_plane_inlier_fraction = 0.1;
+  // Voxel grid cube edge (m); the paper uses 5 mm.
+  double voxel_leaf_size = 0.005;
+  // Fraction of above-table voxels kept, nearest the camera first (paper: 25 %).
+  double keep_nearest_fraction = 0.25;
+  // Euclidean clustering distance threshold d_th (m), eq. 1. PCL's neighbour sphere r_c
+  // is the same number, which satisfies the paper's r_c <= d_th.
+  double cluster_tolerance = 0.02;
+  int min_cluster_size = 30;
+  int max_cluster_size = 1000000;
+  // Camera centre in the cloud's frame (the optical frame origin for a D435 cloud).
+  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
+};
+
+// Empty string when valid, otherwise a message naming the offending field.
+std::string validate(const PreprocessConfig& config);
+
+struct PreprocessResult {
+  Cloud::Ptr bag_cloud;         // largest cluster, unorganized
+  PlaneModel table;             // inliers counted on the full cloud
+  int valid_points = 0;         // finite input points
+  int above_table_points = 0;   // before the voxel grid
+  int voxel_points = 0;
+  int kept_points = 0;          // after keep_nearest_fraction
+  int clusters = 0;
+  StageTimings timings;
+};
+
+// Throws PerceptionError (kEmptyInput, kNoValidPoints, kNoPlane, kNoCluster, kBadConfig).
+PreprocessResult preprocess(const Cloud& input, const PreprocessConfig& config);
+
+// Building blocks, exposed for tests and for the other strategies.
+Cloud::Ptr finitePoints(const Cloud& input);
+PlaneModel fitTablePlane(const Cloud& finite, const PreprocessConfig& config);
+Cloud::Ptr pointsAbovePlane(const Cloud& finite, const PlaneModel& plane, double margin);
+Cloud::Ptr voxelDownsample(const Cloud::ConstPtr& cloud, double leaf_size);
+Cloud::Ptr keepNearest(const Cloud& cloud, const Eigen::Vector3f& viewpoint, double fraction);
+// Largest Euclidean cluster; throws kNoCluster when none has min_cluster_size points.
+Cloud::Ptr largestCluster(const Cloud::ConstPtr& cloud, const PreprocessConfig& config,
+                          int* cluster_count = nullptr);
+
+}  // namespace bag_perception

@@ -1,0 +1,52 @@
+// Message <-> core conversions of the thin ROS wrapper. No algorithm lives here.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <bag_msgs/GraspCandidates.h>
+#include <bag_msgs/PlaneCoefficients.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <ros/time.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include "bag_perception/strategies.h"
+#include "bag_perception/types.h"
+
+namespace bag_perception {
+
+// Empty string when the message can be read as an x/y/z float cloud without reading
+// past its buffer; otherwise what is wrong with it.
+std::string checkCloudMessage(const sensor_msgs::PointCloud2& msg);
+
+// Call checkCloudMessage first. Keeps width/height (organized clouds stay organized).
+Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg);
+
+bag_msgs::PlaneCoefficients toMsg(const PlaneModel& plane, const std_msgs::Header& header);
+PlaneModel fromMsg(const bag_msgs::PlaneCoefficients& msg);
+
+// Candidates expressed in the target frame: positions by the full transform, normals and
+// orientations by its rotation. `target_from_cloud` maps cloud-frame points to the target.
+bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, Strategy strategy,
+                                const Eigen::Isometry3d& target_from_cloud,
+                                const std_msgs::Header& target_header);
+
+// Tool pose for the controller: position on the surface, +z into the surface.
+geometry_msgs::PoseStamped approachPose(const GraspCandidate& candidate,
+                                        const Eigen::Isometry3d& target_from_cloud,
+                                        const std_msgs::Header& target_header);
+
+// One ROS error line per cause and period, so one bad stream cannot hide another.
+class CauseThrottledLog {
+ public:
+  CauseThrottledLog(std::string prefix, double period_s) : prefix_(std::move(prefix)), period_(period_s) {}
+  void error(const std::string& cause, const std::string& message);
+
+ private:
+  std::string prefix_;
+  double period_;
+  std::map<std::string, ros::WallTime> last_;
+};
+
+}  // namespace bag_perception

@@ -1,0 +1,25 @@
+// Reads the pipeline's ROS parameters once, onto the core config, and validates them
+// in one place (voxblox's ros_params pattern).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <ros/node_handle.h>
+
+#include "bag_perception/parameters.h"
+
+namespace bag_perception {
+
+// Reads every parameter in `list` present on `nh` into `config` (absent ones keep the
+// core default). Returns an empty string, or a message naming the bad parameter.
+std::string readParameters(const ros::NodeHandle& nh, const std::vector<ParameterInfo>& list,
+                           PipelineConfig* config);
+
+// A string parameter with a default; empty string stays an error for the caller.
+std::string readString(const ros::NodeHandle& nh, const std::string& name, const std::string& fallback);
+
+// A positive double parameter; returns an error message naming it, or "".
+std::string readPositive(const ros::NodeHandle& nh, const std::string& name, double* value);
+
+}  // namespace bag_perception

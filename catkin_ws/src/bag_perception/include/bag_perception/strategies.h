@@ -1,0 +1,55 @@
+// The paper's grasp point strategies: Normal Error (eq. 7), Z-Error (eq. 9), Average
+// Surface Curvature Change (eq. 10-11), selection by eq. 8, and YOLO box centre.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bag_perception/normals.h"
+#include "bag_perception/types.h"
+
+namespace bag_perception {
+
+enum class Strategy { kNormalError, kZError, kAscc, kYoloBox };
+
+// Names as used by the `strategy` parameter: normal_error | z_error | ascc | yolo_box.
+bool parseStrategy(const std::string& name, Strategy* strategy);
+std::string toString(Strategy strategy);
+
+struct ScoringConfig {
+  // r_q (m): radius of the sphere slid through the cloud. 25 mm = the cup's radius,
+  // so the scored patch is the patch the 50 mm cup covers.
+  double query_radius = 0.025;
+  // k_min of eq. 8: a point is eligible only with more than this many sphere neighbours.
+  int min_neighbours = 20;
+  // Length of the ranked candidate list (best first).
+  int max_candidates = 10;
+};
+
+std::string validate(const ScoringConfig& config);
+
+struct GraspCandidate {
+  Eigen::Vector3f position = Eigen::Vector3f::Zero();
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  // unit, toward the camera
+  float score = 0.0f;  // NE/ZE: mean angle (rad); ASCC and yolo_box: curvature (unitless)
+  int neighbours = 0;  // k of eq. 8
+  int index = -1;      // point index in the scored cloud (-1 for yolo_box)
+};
+
+struct PointScores {
+  std::vector<float> score;     // NaN where the point has no valid normal
+  std::vector<int> neighbours;  // points in the r_q sphere with a valid normal
+};
+
+// Per-point error of eq. 7 (kNormalError), eq. 9 (kZError, reference = table_normal) or
+// eq. 11 (kAscc). kYoloBox is not a per-point strategy and throws kBadConfig.
+PointScores scorePoints(const SurfaceFeatures& features, Strategy strategy,
+                        const Eigen::Vector3f& table_normal, double query_radius);
+
+// Eq. 8: candidates with neighbours > min_neighbours, ascending score. Throws
+// kNoCandidate when no point qualifies.
+std::vector<GraspCandidate> selectCandidates(const SurfaceFeatures& features,
+                                             const PointScores& scores,
+                                             const ScoringConfig& config);
+
+}  // namespace bag_perception

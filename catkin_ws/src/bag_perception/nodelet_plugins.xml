@@ -1,0 +1,8 @@
+<library path="lib/libbag_perception_nodelets">
+  <class name="bag_perception/Preprocess" type="bag_perception::PreprocessNodelet" base_class_type="nodelet::Nodelet">
+    <description>RANSAC table removal, 5 mm voxel grid, keep nearest 25 %, largest Euclidean cluster.</description>
+  </class>
+  <class name="bag_perception/Grasp" type="bag_perception::GraspNodelet" base_class_type="nodelet::Nodelet">
+    <description>Grasp pose by normal_error | z_error | ascc | yolo_box, published in target_frame.</description>
+  </class>
+</library>

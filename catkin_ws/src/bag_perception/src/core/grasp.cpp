@@ -1,0 +1,36 @@
+#include "bag_perception/grasp.h"
+
+#include "bag_perception/stage_timer.h"
+
+namespace bag_perception {
+
+std::string validate(const GraspConfig& config) {
+  std::string problem = validate(config.normals);
+  if (problem.empty()) problem = validate(config.scoring);
+  if (problem.empty()) problem = validate(config.box);
+  return problem;
+}
+
+GraspResult computeCloudGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,
+                               const GraspConfig& config) {
+  const std::string problem = validate(config);
+  if (!problem.empty()) throw PerceptionError(ErrorCode::kBadConfig, problem);
+  if (config.strategy == Strategy::kYoloBox) {
+    throw PerceptionError(ErrorCode::kBadConfig, "yolo_box needs a box: use boxCentreGrasp");
+  }
+  if (!bag_cloud || bag_cloud->empty()) {
+    throw PerceptionError(ErrorCode::kEmptyInput, "bag cloud has no points");
+  }
+  GraspResult result;
+  StageTimer timer(&result.timings);
+  const SurfaceFeatures features = computeSurfaceFeatures(bag_cloud, config.normals);
+  timer.mark("normals");
+  const PointScores scores =
+      scorePoints(features, config.strategy, table.normal, config.scoring.query_radius);
+  timer.mark("scoring");
+  result.candidates = selectCandidates(features, scores, config.scoring);
+  timer.mark("selection");
+  return result;
+}
+
+}  // namespace bag_perception

@@ -1,0 +1,204 @@
+#include "bag_perception/preprocess.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include "bag_perception/stage_timer.h"
+
+namespace bag_perception {
+
+std::string validate(const PreprocessConfig& c) {
+  std::ostringstream err;
+  if (!(c.plane_distance_threshold > 0.0 && c.plane_distance_threshold < 0.2))
+    err << "plane_distance_threshold must be in (0, 0.2) m, got " << c.plane_distance_threshold;
+  else if (c.plane_max_iterations < 1)
+    err << "plane_max_iterations must be >= 1, got " << c.plane_max_iterations;
+  else if (c.plane_fit_stride < 1)
+    err << "plane_fit_stride must be >= 1, got " << c.plane_fit_stride;
+  else if (!(c.min_plane_inlier_fraction >= 0.0 && c.min_plane_inlier_fraction < 1.0))
+    err << "min_plane_inlier_fraction must be in [0, 1), got " << c.min_plane_inlier_fraction;
+  else if (!(c.voxel_leaf_size >= 0.0005 && c.voxel_leaf_size <= 0.1))
+    err << "voxel_leaf_size must be in [0.0005, 0.1] m, got " << c.voxel_leaf_size;
+  else if (!(c.keep_nearest_fraction > 0.0 && c.keep_nearest_fraction <= 1.0))
+    err << "keep_nearest_fraction must be in (0, 1], got " << c.keep_nearest_fraction;
+  else if (!(c.cluster_tolerance > 0.0 && c.cluster_tolerance <= 0.5))
+    err << "cluster_tolerance must be in (0, 0.5] m, got " << c.cluster_tolerance;
+  else if (c.min_cluster_size < 1)
+    err << "min_cluster_size must be >= 1, got " << c.min_cluster_size;
+  else if (c.max_cluster_size < c.min_cluster_size)
+    err << "max_cluster_size must be >= min_cluster_size, got " << c.max_cluster_size;
+  else if (!c.viewpoint.allFinite())
+    err << "viewpoint must be finite";
+  return err.str();
+}
+
+Cloud::Ptr finitePoints(const Cloud& input) {
+  Cloud::Ptr out(new Cloud);
+  out->reserve(input.size());
+  for (const auto& p : input.points) {
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) out->push_back(p);
+  }
+  out->header = input.header;
+  return out;
+}
+
+PlaneModel fitTablePlane(const Cloud& finite, const PreprocessConfig& config) {
+  Cloud::Ptr samples(new Cloud);
+  samples->reserve(finite.size() / config.plane_fit_stride + 1);
+  for (std::size_t i = 0; i < finite.size(); i += config.plane_fit_stride) {
+    samples->push_back(finite.points[i]);
+  }
+  pcl::SACSegmentation<Point> seg;
+  seg.setModelType(pcl::SACMODEL_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(config.plane_distance_threshold);
+  seg.setMaxIterations(config.plane_max_iterations);
+  seg.setOptimizeCoefficients(true);
+  seg.setInputCloud(samples);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  if (samples->size() >= 3) seg.segment(inliers, coefficients);
+  if (coefficients.values.size() != 4 || inliers.indices.empty()) {
+    throw PerceptionError(ErrorCode::kNoPlane, "RANSAC found no plane in " +
+                                                   std::to_string(finite.size()) + " points");
+  }
+  PlaneModel plane;
+  const Eigen::Vector3f n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
+  const float norm = n.norm();
+  plane.normal = n / norm;
+  plane.d = coefficients.values[3] / norm;
+  // Orient toward the camera so "above the table" is the positive side.
+  if (plane.signedDistance(config.viewpoint) < 0.0f) {
+    plane.normal = -plane.normal;
+    plane.d = -plane.d;
+  }
+  const float band = static_cast<float>(config.plane_distance_threshold);
+  plane.inliers = static_cast<int>(std::count_if(finite.begin(), finite.end(), [&](const Point& p) {
+    return std::abs(plane.signedDistance(p.getVector3fMap())) <= band;
+  }));
+  const double needed = config.min_plane_inlier_fraction * static_cast<double>(finite.size());
+  if (plane.inliers < 3 || plane.inliers < needed) {
+    std::ostringstream msg;
+    msg << "largest plane holds " << plane.inliers << " of " << finite.size()
+        << " points, below min_plane_inlier_fraction " << config.min_plane_inlier_fraction;
+    throw PerceptionError(ErrorCode::kNoPlane, msg.str());
+  }
+  return plane;
+}
+
+Cloud::Ptr pointsAbovePlane(const Cloud& finite, const PlaneModel& plane, double margin) {
+  Cloud::Ptr out(new Cloud);
+  const float m = static_cast<float>(margin);
+  for (const auto& p : finite.points) {
+    if (plane.signedDistance(p.getVector3fMap()) > m) out->push_back(p);
+  }
+  out->header = finite.header;
+  return out;
+}
+
+Cloud::Ptr voxelDownsample(const Cloud::ConstPtr& cloud, double leaf_size) {
+  Cloud::Ptr out(new Cloud);
+  pcl::VoxelGrid<Point> grid;
+  const float leaf = static_cast<float>(leaf_size);
+  grid.setLeafSize(leaf, leaf, leaf);
+  grid.setInputCloud(cloud);
+  grid.filter(*out);
+  return out;
+}
+
+Cloud::Ptr keepNearest(const Cloud& cloud, const Eigen::Vector3f& viewpoint, double fraction) {
+  const std::size_t n = cloud.size();
+  std::size_t keep = static_cast<std::size_t>(std::ceil(fraction * static_cast<double>(n)));
+  keep = std::min(std::max<std::size_t>(keep, n > 0 ? 1 : 0), n);
+  std::vector<float> range2(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    range2[i] = (cloud.points[i].getVector3fMap() - viewpoint).squaredNorm();
+  }
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::nth_element(order.begin(), order.begin() + keep, order.end(),
+                   [&](int a, int b) { return range2[a] < range2[b]; });
+  order.resize(keep);
+  std::sort(order.begin(), order.end());  // keep the input's point order
+  Cloud::Ptr out(new Cloud);
+  out->reserve(keep);
+  for (int i : order) out->push_back(cloud.points[i]);
+  out->header = cloud.header;
+  return out;
+}
+
+Cloud::Ptr largestCluster(const Cloud::ConstPtr& cloud, const PreprocessConfig& config,
+                          int* cluster_count) {
+  std::vector<pcl::PointIndices> clusters;
+  if (!cloud->empty()) {
+    pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
+    tree->setInputCloud(cloud);
+    pcl::EuclideanClusterExtraction<Point> extraction;
+    extraction.setClusterTolerance(config.cluster_tolerance);
+    extraction.setMinClusterSize(config.min_cluster_size);
+    extraction.setMaxClusterSize(config.max_cluster_size);
+    extraction.setSearchMethod(tree);
+    extraction.setInputCloud(cloud);
+    extraction.extract(clusters);
+  }
+  if (cluster_count != nullptr) *cluster_count = static_cast<int>(clusters.size());
+  if (clusters.empty()) {
+    throw PerceptionError(ErrorCode::kNoCluster,
+                          "no cluster of >= " + std::to_string(config.min_cluster_size) +
+                              " points among " + std::to_string(cloud->size()) +
+                              " points above the table (min_cluster_size)");
+  }
+  const auto largest = std::max_element(
+      clusters.begin(), clusters.end(),
+      [](const pcl::PointIndices& a, const pcl::PointIndices& b) { return a.indices.size() < b.indices.size(); });
+  Cloud::Ptr out(new Cloud);
+  out->reserve(largest->indices.size());
+  for (int i : largest->indices) out->push_back(cloud->points[i]);
+  out->header = cloud->header;
+  return out;
+}
+
+PreprocessResult preprocess(const Cloud& input, const PreprocessConfig& config) {
+  const std::string problem = validate(config);
+  if (!problem.empty()) throw PerceptionError(ErrorCode::kBadConfig, problem);
+  if (input.empty()) throw PerceptionError(ErrorCode::kEmptyInput, "input cloud has no points");
+
+  PreprocessResult result;
+  StageTimer timer(&result.timings);
+  Cloud::Ptr finite = finitePoints(input);
+  result.valid_points = static_cast<int>(finite->size());
+  if (finite->empty()) {
+    throw PerceptionError(ErrorCode::kNoValidPoints,
+                          "all " + std::to_string(input.size()) + " input points are NaN/inf");
+  }
+  timer.mark("nan_removal");
+
+  result.table = fitTablePlane(*finite, config);
+  Cloud::Ptr above = pointsAbovePlane(*finite, result.table, config.plane_distance_threshold);
+  result.above_table_points = static_cast<int>(above->size());
+  timer.mark("table_removal");
+
+  Cloud::Ptr voxels = voxelDownsample(above, config.voxel_leaf_size);
+  result.voxel_points = static_cast<int>(voxels->size());
+  timer.mark("voxel_grid");
+
+  Cloud::Ptr nearest = keepNearest(*voxels, config.viewpoint, config.keep_nearest_fraction);
+  result.kept_points = static_cast<int>(nearest->size());
+  timer.mark("keep_nearest");
+
+  result.bag_cloud = largestCluster(nearest, config, &result.clusters);
+  result.bag_cloud->header = input.header;
+  timer.mark("clustering");
+  return result;
+}
+
+}  // namespace bag_perception

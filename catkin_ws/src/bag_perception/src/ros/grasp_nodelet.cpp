@@ -1,0 +1,150 @@
+// bag_perception/Grasp: one of the paper's strategies on the preprocessed bag cloud
+// (normal_error, z_error, ascc) or on the organized cloud and a detector box
+// (yolo_box); publishes ranked candidates and the best tool pose in target_frame.
+#include <memory>
+#include <stdexcept>
+
+#include <bag_msgs/BoundingBoxes.h>
+#include <bag_msgs/PlaneCoefficients.h>
+#include <message_filters/subscriber.h>
+#include <message_filters/sync_policies/approximate_time.h>
+#include <message_filters/sync_policies/exact_time.h>
+#include <message_filters/synchronizer.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "bag_perception/box_grasp.h"
+#include "bag_perception/grasp.h"
+#include "bag_perception/ros/conversions.h"
+#include "bag_perception/ros/ros_parameters.h"
+
+namespace bag_perception {
+
+class GraspNodelet : public nodelet::Nodelet {
+ private:
+  using Cloud2 = sensor_msgs::PointCloud2;
+  using Boxes = bag_msgs::BoundingBoxes;
+  using Plane = bag_msgs::PlaneCoefficients;
+  using CloudPlaneSync = message_filters::Synchronizer<message_filters::sync_policies::ExactTime<Cloud2, Plane>>;
+  using CloudBoxSync = message_filters::Synchronizer<message_filters::sync_policies::ApproximateTime<Cloud2, Boxes>>;
+
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    const std::string problem = readConfig(pnh);
+    if (!problem.empty()) {
+      NODELET_FATAL_STREAM("refusing to start: " << problem);
+      throw std::invalid_argument(problem);
+    }
+    log_ = std::make_unique<CauseThrottledLog>(getName(), 2.0);
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+    candidates_pub_ = pnh.advertise<bag_msgs::GraspCandidates>("candidates", 1);
+    pose_pub_ = pnh.advertise<geometry_msgs::PoseStamped>("grasp_pose", 1);
+
+    cloud_sub_.subscribe(nh, config_.grasp.strategy == Strategy::kYoloBox ? "camera/depth/color/points"
+                                                                          : "preprocess/bag_cloud", 2);
+    if (config_.grasp.strategy == Strategy::kYoloBox) {
+      boxes_sub_.subscribe(nh, "bag_detector/bounding_boxes", 2);
+      box_sync_ = std::make_unique<CloudBoxSync>(
+          message_filters::sync_policies::ApproximateTime<Cloud2, Boxes>(sync_queue_size_), cloud_sub_, boxes_sub_);
+      box_sync_->registerCallback(&GraspNodelet::onCloudAndBoxes, this);
+      NODELET_INFO_STREAM("yolo_box on " << cloud_sub_.getTopic() << " + " << boxes_sub_.getTopic());
+    } else {
+      table_sub_.subscribe(nh, "preprocess/table", 2);
+      plane_sync_ = std::make_unique<CloudPlaneSync>(
+          message_filters::sync_policies::ExactTime<Cloud2, Plane>(sync_queue_size_), cloud_sub_, table_sub_);
+      plane_sync_->registerCallback(&GraspNodelet::onBagCloud, this);
+      NODELET_INFO_STREAM(toString(config_.grasp.strategy) << " on " << cloud_sub_.getTopic() << " + "
+                                                           << table_sub_.getTopic());
+    }
+  }
+
+  std::string readConfig(const ros::NodeHandle& pnh) {
+    const std::string strategy = readString(pnh, "strategy", "normal_error");
+    if (!parseStrategy(strategy, &config_.grasp.strategy)) {
+      return "parameter " + pnh.resolveName("strategy") + " must be normal_error | z_error | ascc | yolo_box, got '" +
+             strategy + "'";
+    }
+    target_frame_ = readString(pnh, "target_frame", "base_link");
+    if (target_frame_.empty()) return "parameter " + pnh.resolveName("target_frame") + " must not be empty";
+    std::string problem = readPositive(pnh, "tf_timeout", &tf_timeout_);
+    if (problem.empty()) problem = readPositive(pnh, "min_box_probability", &min_box_probability_);
+    if (!problem.empty()) return problem;
+    pnh.param("sync_queue_size", sync_queue_size_, sync_queue_size_);
+    if (sync_queue_size_ < 1) return "parameter " + pnh.resolveName("sync_queue_size") + " must be >= 1";
+    return readParameters(pnh, graspParameters(), &config_);
+  }
+
+  void onBagCloud(const Cloud2::ConstPtr& cloud_msg, const Plane::ConstPtr& table_msg) {
+    const std::string bad = checkCloudMessage(*cloud_msg);
+    if (!bad.empty()) return log_->error("malformed_cloud", bad + "; dropped");
+    try {
+      const GraspResult result = computeCloudGrasps(toCloud(*cloud_msg), fromMsg(*table_msg), config_.grasp);
+      publish(result.candidates, cloud_msg->header);
+    } catch (const PerceptionError& e) {
+      log_->error(toString(e.code()), std::string(e.what()) + "; no pose published");
+    }
+  }
+
+  void onCloudAndBoxes(const Cloud2::ConstPtr& cloud_msg, const Boxes::ConstPtr& boxes_msg) {
+    const bag_msgs::BoundingBox* best = nullptr;
+    for (const auto& box : boxes_msg->bounding_boxes) {
+      if (box.probability >= min_box_probability_ && (best == nullptr || box.probability > best->probability)) {
+        best = &box;
+      }
+    }
+    if (best == nullptr) {
+      NODELET_INFO_THROTTLE(5.0, "no bag box above min_box_probability; no pose published");
+      return;
+    }
+    const std::string bad = checkCloudMessage(*cloud_msg);
+    if (!bad.empty()) return log_->error("malformed_cloud", bad + "; dropped");
+    try {
+      const PixelBox box{static_cast<int>(best->xmin), static_cast<int>(best->ymin), static_cast<int>(best->xmax),
+                         static_cast<int>(best->ymax)};
+      const BoxGraspResult result = boxCentreGrasp(*toCloud(*cloud_msg), box, config_.grasp.box);
+      publish({result.candidate}, cloud_msg->header);
+    } catch (const PerceptionError& e) {
+      log_->error(toString(e.code()), std::string(e.what()) + "; no pose published");
+    }
+  }
+
+  void publish(const std::vector<GraspCandidate>& candidates, const std_msgs::Header& cloud_header) {
+    Eigen::Isometry3d target_from_cloud;
+    try {
+      target_from_cloud = tf2::transformToEigen(tf_buffer_->lookupTransform(
+          target_frame_, cloud_header.frame_id, cloud_header.stamp, ros::Duration(tf_timeout_)));
+    } catch (const tf2::TransformException& e) {
+      return log_->error("missing_tf", std::string(e.what()) + "; no pose published");
+    }
+    std_msgs::Header header = cloud_header;
+    header.frame_id = target_frame_;
+    candidates_pub_.publish(toMsg(candidates, config_.grasp.strategy, target_from_cloud, header));
+    pose_pub_.publish(approachPose(candidates.front(), target_from_cloud, header));
+  }
+
+  PipelineConfig config_;
+  std::string target_frame_ = "base_link";
+  double tf_timeout_ = 0.1;
+  double min_box_probability_ = 0.25;
+  int sync_queue_size_ = 10;
+  std::unique_ptr<CauseThrottledLog> log_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  message_filters::Subscriber<Cloud2> cloud_sub_;
+  message_filters::Subscriber<Plane> table_sub_;
+  message_filters::Subscriber<Boxes> boxes_sub_;
+  std::unique_ptr<CloudPlaneSync> plane_sync_;
+  std::unique_ptr<CloudBoxSync> box_sync_;
+  ros::Publisher candidates_pub_, pose_pub_;
+};
+
+}  // namespace bag_perception
+
+PLUGINLIB_EXPORT_CLASS(bag_perception::GraspNodelet, nodelet::Nodelet)

@@ -1,0 +1,147 @@
+// grasp_cli: the bag_perception core on a PCD file, no ROS master. Prints one JSON object.
+//   grasp_cli --strategy normal_error|z_error|ascc|yolo_box [--box x1,y1,x2,y2]
+//             [--set name=value ...] [--candidates] CLOUD.pcd
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <pcl/io/pcd_io.h>
+
+#include "bag_perception/box_grasp.h"
+#include "bag_perception/grasp.h"
+#include "bag_perception/parameters.h"
+#include "bag_perception/preprocess.h"
+#include "bag_perception/report.h"
+#include "bag_perception/stage_timer.h"
+
+namespace bp = bag_perception;
+
+namespace {
+
+struct Options {
+  std::string pcd_path;
+  std::string strategy = "normal_error";
+  bool has_box = false;
+  bp::PixelBox box;
+  bool all_candidates = false;
+  std::vector<std::pair<std::string, double>> overrides;
+};
+
+int usage(const std::string& problem) {
+  std::cerr << "grasp_cli: " << problem << "\n"
+            << "usage: grasp_cli --strategy normal_error|z_error|ascc|yolo_box "
+               "[--box x1,y1,x2,y2] [--set name=value ...] [--candidates] CLOUD.pcd\n"
+            << "parameters for --set:";
+  for (const auto* list : {&bp::preprocessParameters(), &bp::graspParameters()}) {
+    for (const auto& p : *list) std::cerr << "\n  " << p.name << ": " << p.description;
+  }
+  std::cerr << std::endl;
+  return 2;
+}
+
+bool parseBox(const std::string& text, bp::PixelBox* box) {
+  char c1, c2, c3;
+  std::istringstream in(text);
+  return static_cast<bool>(in >> box->xmin >> c1 >> box->ymin >> c2 >> box->xmax >> c3 >> box->ymax) &&
+         c1 == ',' && c2 == ',' && c3 == ',' && in.peek() == EOF;
+}
+
+bool parseArgs(int argc, char** argv, Options* opt, std::string* problem) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--strategy" && has_value) {
+      opt->strategy = argv[++i];
+    } else if (arg == "--box" && has_value) {
+      opt->has_box = parseBox(argv[++i], &opt->box);
+      if (!opt->has_box) return *problem = "--box wants x1,y1,x2,y2 (integers)", false;
+    } else if (arg == "--set" && has_value) {
+      const std::string kv = argv[++i];
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos) return *problem = "--set wants name=value", false;
+      try {
+        opt->overrides.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
+      } catch (const std::exception&) {
+        return *problem = "--set " + kv + ": value is not a number", false;
+      }
+    } else if (arg == "--candidates") {
+      opt->all_candidates = true;
+    } else if (!arg.empty() && arg[0] != '-' && opt->pcd_path.empty()) {
+      opt->pcd_path = arg;
+    } else {
+      return *problem = "unexpected argument '" + arg + "'", false;
+    }
+  }
+  if (opt->pcd_path.empty()) return *problem = "no CLOUD.pcd given", false;
+  return true;
+}
+
+nlohmann::json run(const Options& opt, const bp::PipelineConfig& config) {
+  const bp::Strategy strategy = config.grasp.strategy;
+  bp::Cloud::Ptr cloud(new bp::Cloud);
+  if (pcl::io::loadPCDFile(opt.pcd_path, *cloud) != 0) {
+    throw std::runtime_error("cannot read " + opt.pcd_path);
+  }
+  nlohmann::json out;
+  out["cloud"] = {{"path", opt.pcd_path}, {"width", cloud->width}, {"height", cloud->height}};
+  out["strategy"] = bp::toString(strategy);
+  std::vector<bp::GraspCandidate> candidates;
+  bp::StageTimings timings;
+  if (strategy == bp::Strategy::kYoloBox) {
+    bp::StageTimer timer(&timings);
+    const bp::BoxGraspResult r = bp::boxCentreGrasp(*cloud, opt.box, config.grasp.box);
+    timer.mark("box_centre");
+    candidates.push_back(r.candidate);
+    out["pixel"] = {r.pixel_u, r.pixel_v};
+    out["table"] = nullptr;
+  } else {
+    const bp::PreprocessResult pre = bp::preprocess(*cloud, config.preprocess);
+    const bp::GraspResult grasp = bp::computeCloudGrasps(pre.bag_cloud, pre.table, config.grasp);
+    candidates = grasp.candidates;
+    timings = pre.timings;
+    timings.insert(timings.end(), grasp.timings.begin(), grasp.timings.end());
+    out["table"] = bp::toJson(pre.table);
+    out["counts"] = {{"valid", pre.valid_points}, {"above_table", pre.above_table_points},
+                     {"voxels", pre.voxel_points}, {"kept", pre.kept_points},
+                     {"clusters", pre.clusters}, {"bag", pre.bag_cloud->size()}};
+  }
+  out["grasp"] = bp::toJson(candidates.front());
+  if (opt.all_candidates) {
+    out["candidates"] = nlohmann::json::array();
+    for (const auto& c : candidates) out["candidates"].push_back(bp::toJson(c));
+  }
+  out["timings_ms"] = bp::toJson(timings);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  std::string problem;
+  if (!parseArgs(argc, argv, &opt, &problem)) return usage(problem);
+  bp::Strategy strategy;
+  if (!bp::parseStrategy(opt.strategy, &strategy)) return usage("unknown strategy '" + opt.strategy + "'");
+  if (strategy == bp::Strategy::kYoloBox && !opt.has_box) return usage("yolo_box needs --box");
+  bp::PipelineConfig config;
+  config.grasp.strategy = strategy;
+  for (const auto& kv : opt.overrides) {
+    const std::string err = bp::setParameter(&config, kv.first, kv.second);
+    if (!err.empty()) return usage(err);
+  }
+  std::string invalid = bp::validate(config.preprocess);
+  if (invalid.empty()) invalid = bp::validate(config.grasp);
+  if (!invalid.empty()) return usage(invalid);
+  try {
+    std::cout << run(opt, config).dump(2) << std::endl;
+  } catch (const bp::PerceptionError& e) {
+    std::cout << nlohmann::json{{"error", bp::toString(e.code())}, {"message", e.what()}}.dump(2) << std::endl;
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "grasp_cli: " << e.what() << std::endl;
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,107 @@
+// pipeline_bench: per-stage median latency of the core pipeline on PCD captures, at the
+// capture's resolution and nearest-pixel resampled to 848x480 and 1280x720. Writes the
+// resampled clouds (so another implementation can be timed on the same points) and
+// prints one JSON array.
+//   pipeline_bench [--repeat N] [--out-dir DIR] CLOUD.pcd...
+#include <algorithm>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <pcl/io/pcd_io.h>
+
+#include "bag_perception/grasp.h"
+#include "bag_perception/preprocess.h"
+#include "bag_perception/report.h"
+
+namespace bp = bag_perception;
+
+namespace {
+
+bp::Cloud::Ptr resample(const bp::Cloud& in, int width, int height) {
+  bp::Cloud::Ptr out(new bp::Cloud(width, height));
+  for (int v = 0; v < height; ++v) {
+    const int v_in = v * static_cast<int>(in.height) / height;
+    for (int u = 0; u < width; ++u) {
+      out->at(u, v) = in.at(u * static_cast<int>(in.width) / width, v_in);
+    }
+  }
+  out->is_dense = false;
+  return out;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+nlohmann::json timeCloud(const bp::Cloud& cloud, bp::Strategy strategy, int repeat) {
+  bp::PreprocessConfig pre_config;
+  bp::GraspConfig grasp_config;
+  grasp_config.strategy = strategy;
+  std::map<std::string, std::vector<double>> stages;
+  std::vector<double> totals;
+  nlohmann::json grasp;
+  for (int i = 0; i < repeat; ++i) {
+    const bp::PreprocessResult pre = bp::preprocess(cloud, pre_config);
+    const bp::GraspResult g = bp::computeCloudGrasps(pre.bag_cloud, pre.table, grasp_config);
+    double total = 0.0;
+    for (const auto* t : {&pre.timings, &g.timings}) {
+      for (const auto& s : *t) {
+        stages[s.first].push_back(s.second);
+        total += s.second;
+      }
+    }
+    totals.push_back(total);
+    grasp = bp::toJson(g.candidates.front());
+  }
+  nlohmann::json medians = nlohmann::json::object();
+  for (const auto& s : stages) medians[s.first] = median(s.second);
+  return {{"strategy", bp::toString(strategy)}, {"stage_median_ms", medians},
+          {"total_median_ms", median(totals)}, {"grasp", grasp}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeat = 15;
+  std::string out_dir;
+  std::vector<std::string> paths;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--repeat" && i + 1 < argc) repeat = std::max(1, std::stoi(argv[++i]));
+    else if (arg == "--out-dir" && i + 1 < argc) out_dir = argv[++i];
+    else paths.push_back(arg);
+  }
+  if (paths.empty()) {
+    std::cerr << "usage: pipeline_bench [--repeat N] [--out-dir DIR] CLOUD.pcd..." << std::endl;
+    return 2;
+  }
+  nlohmann::json report = nlohmann::json::array();
+  for (const auto& path : paths) {
+    bp::Cloud::Ptr capture(new bp::Cloud);
+    if (pcl::io::loadPCDFile(path, *capture) != 0 || !capture->isOrganized()) {
+      std::cerr << "pipeline_bench: cannot read organized cloud " << path << std::endl;
+      return 1;
+    }
+    const std::string stem = path.substr(path.find_last_of('/') + 1, path.size() - path.find_last_of('/') - 5);
+    for (const auto& size : std::vector<std::pair<int, int>>{{static_cast<int>(capture->width), static_cast<int>(capture->height)}, {848, 480}, {1280, 720}}) {
+      const bp::Cloud::Ptr cloud = resample(*capture, size.first, size.second);
+      std::string written;
+      if (!out_dir.empty()) {
+        written = out_dir + "/" + stem + "_" + std::to_string(size.first) + "x" + std::to_string(size.second) + ".pcd";
+        pcl::io::savePCDFileBinary(written, *cloud);
+      }
+      for (bp::Strategy s : {bp::Strategy::kNormalError, bp::Strategy::kZError, bp::Strategy::kAscc}) {
+        nlohmann::json row = timeCloud(*cloud, s, repeat);
+        row["cloud"] = stem;
+        row["resolution"] = std::to_string(size.first) + "x" + std::to_string(size.second);
+        row["pcd"] = written;
+        report.push_back(row);
+      }
+    }
+  }
+  std::cout << report.dump(2) << std::endl;
+  return 0;
+}

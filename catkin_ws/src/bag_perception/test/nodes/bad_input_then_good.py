@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""rostest node: malformed and unusable clouds give an error and no pose; the nodelets
+stay up and answer the next good cloud; a missing TF never yields a pose; a bad
+parameter stops a nodelet with a message naming it."""
+import os
+import subprocess
+import threading
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from geometry_msgs.msg import PoseStamped
+from rosgraph_msgs.msg import Log
+from sensor_msgs.msg import PointCloud2, PointField
+from std_msgs.msg import Header
+
+FRAME = "camera_color_optical_frame"
+
+
+def xyz_cloud(points, fields=("x", "y", "z")):
+    points = np.asarray(points, dtype=np.float32).reshape(-1, 3)
+    msg = PointCloud2()
+    msg.header = Header(stamp=rospy.Time.now(), frame_id=FRAME)
+    msg.height, msg.width = 1, len(points)
+    msg.fields = [PointField(name, 4 * i, PointField.FLOAT32, 1) for i, name in enumerate(fields)]
+    msg.is_bigendian, msg.is_dense = False, False
+    msg.point_step, msg.row_step = 12, 12 * len(points)
+    msg.data = points.tobytes()
+    return msg
+
+
+def table_with_box(rng, box=True):
+    """A 1 m table at 0.8 m in front of the camera, and a 20x12 cm box top 5 cm above it."""
+    g = np.arange(-0.4, 0.4, 0.004)
+    xx, yy = np.meshgrid(g, g)
+    table = np.stack([xx.ravel(), yy.ravel(), np.full(xx.size, 0.8)], axis=1)
+    if box:
+        inside = (np.abs(table[:, 0]) < 0.10) & (np.abs(table[:, 1]) < 0.06)
+        table[inside, 2] = 0.75
+    return table + rng.normal(0.0, 0.0005, table.shape)
+
+
+class BadInputThenGood(unittest.TestCase):
+    def setUp(self):
+        self.poses, self.no_tf_poses, self.errors = [], [], []
+        self.lock = threading.Lock()
+        rospy.Subscriber("grasp/grasp_pose", PoseStamped, lambda m: self._add(self.poses, m))
+        rospy.Subscriber("grasp_no_tf/grasp_pose", PoseStamped, lambda m: self._add(self.no_tf_poses, m))
+        rospy.Subscriber("/rosout_agg", Log, self._on_log)
+        self.pub = rospy.Publisher("camera/depth/color/points", PointCloud2, queue_size=5)
+        deadline = time.time() + 30.0
+        while self.pub.get_num_connections() < 1 and time.time() < deadline:
+            time.sleep(0.1)
+        self.rng = np.random.default_rng(3)
+
+    def _add(self, bucket, msg):
+        with self.lock:
+            bucket.append(msg)
+
+    def _on_log(self, msg):
+        if msg.level >= Log.ERROR:
+            self._add(self.errors, msg.msg)
+
+    def _send_and_wait(self, msg, seconds=1.5):
+        self.pub.publish(msg)
+        time.sleep(seconds)
+
+    def _error_mentions(self, text):
+        with self.lock:
+            return any(text in e for e in self.errors)
+
+    def test_bad_then_good(self):
+        nan = np.full((200, 3), np.nan)
+        table_only = table_with_box(self.rng, box=False)
+        volume = self.rng.uniform(-0.5, 0.5, (20000, 3)) + [0, 0, 1.0]
+        no_xyz = xyz_cloud(table_only, fields=("a", "b", "c"))
+        truncated = xyz_cloud(table_only)
+        truncated.data = truncated.data[: len(truncated.data) // 2]
+        cases = [
+            ("empty_input", xyz_cloud(np.zeros((0, 3)))),
+            ("no_valid_points", xyz_cloud(nan)),
+            ("no_plane", xyz_cloud(volume)),
+            ("no_cluster", xyz_cloud(table_only)),
+            ("malformed_cloud", no_xyz),
+            ("malformed_cloud", truncated),
+        ]
+        for cause, msg in cases:
+            self._send_and_wait(msg)
+            with self.lock:
+                self.assertEqual(self.poses, [], f"a pose was published after a {cause} cloud")
+            self.assertTrue(self._error_mentions(cause), f"no ROS error mentioning {cause}: {self.errors}")
+
+        for _ in range(3):  # the nodelets are still alive and answer a good cloud
+            self._send_and_wait(xyz_cloud(table_with_box(self.rng)), 2.0)
+        with self.lock:
+            self.assertGreaterEqual(len(self.poses), 1, f"no pose after a good cloud; errors: {self.errors}")
+            p = self.poses[-1].pose.position
+        # The box top centre (0, 0, 0.75) in camera frame is (0.5, 0.2, 0.85) + (0, 0, 0.75)
+        # in base_link (identity rotation); the grasp lies on the top face.
+        self.assertAlmostEqual(p.z, 0.85 + 0.75, delta=0.003)
+        self.assertLess(abs(p.x - 0.5), 0.10)
+        self.assertLess(abs(p.y - 0.2), 0.06)
+        with self.lock:
+            self.assertEqual(self.no_tf_poses, [])
+        self.assertTrue(self._error_mentions("missing_tf"), f"no missing_tf error: {self.errors}")
+
+    def test_bad_parameter_stops_nodelet_naming_it(self):
+        proc = subprocess.run(
+            ["rosrun", "nodelet", "nodelet", "standalone", "bag_perception/Grasp",
+             "__name:=bad_grasp", "_query_radius:=-0.01"],
+            capture_output=True, text=True, timeout=60, env=dict(os.environ))
+        self.assertNotEqual(proc.returncode, 0)
+        self.assertIn("query_radius", proc.stdout + proc.stderr)
+
+
+if __name__ == "__main__":
+    rospy.init_node("bad_input_then_good")
+    rostest.rosrun("bag_perception", "bad_input_then_good", BadInputThenGood)

@@ -1,0 +1,87 @@
+#!/usr/bin/env python3
+"""rostest node: stands in for the detector and checks the yolo_box Grasp nodelet."""
+import json
+import subprocess
+import threading
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+import tf2_ros
+from bag_msgs.msg import BoundingBox, BoundingBoxes
+from geometry_msgs.msg import PoseStamped
+from rosgraph_msgs.msg import Log
+from sensor_msgs.msg import PointCloud2
+
+from pose_matches_cli import quat_to_matrix, rotation_angle_deg
+
+BOX = (250, 150, 390, 300)
+
+
+class YoloBoxMatchesCli(unittest.TestCase):
+    def setUp(self):
+        self.mode = "empty"
+        self.poses, self.errors = [], []
+        self.lock = threading.Lock()
+        self.pub = rospy.Publisher("bag_detector/bounding_boxes", BoundingBoxes, queue_size=5)
+        rospy.Subscriber("camera/depth/color/points", PointCloud2, self._on_cloud, queue_size=1, buff_size=2**24)
+        rospy.Subscriber("grasp_yolo/grasp_pose", PoseStamped, self._on_pose)
+        rospy.Subscriber("/rosout_agg", Log, self._on_log)
+
+    def _on_cloud(self, cloud):
+        msg = BoundingBoxes(header=cloud.header, image_header=cloud.header)
+        if self.mode == "good":
+            msg.bounding_boxes = [BoundingBox(0.9, *BOX, 0, "blood_bag"),
+                                  BoundingBox(0.3, 0, 0, 40, 40, 0, "blood_bag")]  # weaker box is ignored
+        elif self.mode == "outside":
+            msg.bounding_boxes = [BoundingBox(0.9, 700, 500, 800, 600, 0, "blood_bag")]
+        self.pub.publish(msg)
+
+    def _on_pose(self, msg):
+        with self.lock:
+            self.poses.append((self.mode, msg))
+
+    def _on_log(self, msg):
+        if msg.level >= Log.ERROR:
+            with self.lock:
+                self.errors.append(msg.msg)
+
+    def _run_mode(self, mode, seconds):
+        self.mode = mode
+        time.sleep(seconds)
+
+    def test_box_modes(self):
+        self._run_mode("empty", 4.0)
+        self._run_mode("outside", 3.0)
+        with self.lock:
+            self.assertEqual(self.poses, [], "pose published without a usable box")
+            self.assertTrue(any("box_outside_image" in e for e in self.errors), self.errors)
+        self._run_mode("good", 4.0)
+        with self.lock:
+            good = [p for mode, p in self.poses if mode == "good"]
+        self.assertGreater(len(good), 0, f"no pose for a good box; errors {self.errors}")
+
+        cli = json.loads(subprocess.run(
+            ["rosrun", "bag_perception", "grasp_cli", "--strategy", "yolo_box", "--box",
+             ",".join(map(str, BOX)), rospy.get_param("~cloud_path")],
+            check=True, capture_output=True, text=True).stdout)["grasp"]
+        buffer = tf2_ros.Buffer()
+        tf2_ros.TransformListener(buffer)
+        tf = buffer.lookup_transform("base_link", "camera_color_optical_frame", rospy.Time(0),
+                                     rospy.Duration(10.0)).transform
+        rot = quat_to_matrix(tf.rotation.w, tf.rotation.x, tf.rotation.y, tf.rotation.z)
+        expected_p = rot @ np.array(cli["position"]) + [tf.translation.x, tf.translation.y, tf.translation.z]
+        q = cli["approach_quaternion"]
+        expected_r = rot @ quat_to_matrix(q["w"], q["x"], q["y"], q["z"])
+        pose = good[-1].pose
+        got_p = np.array([pose.position.x, pose.position.y, pose.position.z])
+        o = pose.orientation
+        self.assertLess(1000.0 * np.linalg.norm(got_p - expected_p), 1.0)
+        self.assertLess(rotation_angle_deg(quat_to_matrix(o.w, o.x, o.y, o.z), expected_r), 0.5)
+
+
+if __name__ == "__main__":
+    rospy.init_node("yolo_box_matches_cli")
+    rostest.rosrun("bag_perception", "yolo_box_matches_cli", YoloBoxMatchesCli)

@@ -1,0 +1,97 @@
+// The pipeline on real organized 640x480 captures (PCL's test data, in ../shared/data/real
+// or $BAGPICK_REAL_DATA). Only a clone without that folder may skip, and says so.
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
+
+#include "bag_perception/grasp.h"
+#include "bag_perception/preprocess.h"
+
+namespace bp = bag_perception;
+
+namespace {
+
+std::string realDataDir() {
+  const char* env = std::getenv("BAGPICK_REAL_DATA");
+  return env != nullptr && *env != '\0' ? env : BAGPICK_DEFAULT_REAL_DATA;
+}
+
+bool exists(const std::string& path) { return std::ifstream(path).good(); }
+
+class RealCapture : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    const std::string path = realDataDir() + "/" + GetParam() + ".pcd";
+    if (!exists(path)) {
+      GTEST_SKIP() << "real captures not found at " << path
+                   << " (set BAGPICK_REAL_DATA; they ship beside the project, not in it)";
+    }
+    cloud_.reset(new bp::Cloud);
+    ASSERT_EQ(pcl::io::loadPCDFile(path, *cloud_), 0);
+    ASSERT_EQ(cloud_->width, 640u);
+    ASSERT_EQ(cloud_->height, 480u);
+    pre_ = bp::preprocess(*cloud_, config_);
+  }
+
+  bp::Cloud::Ptr cloud_;
+  bp::PreprocessConfig config_;
+  bp::PreprocessResult pre_;
+};
+
+}  // namespace
+
+TEST_P(RealCapture, TablePlaneIsRemoved) {
+  // The table is the dominant plane and faces the camera (d > 0 means the origin is on
+  // the normal's side).
+  EXPECT_GT(pre_.table.inliers, pre_.valid_points / 3);
+  EXPECT_GT(pre_.table.d, 0.3f);
+  for (const auto& p : pre_.bag_cloud->points) {
+    ASSERT_GT(pre_.table.signedDistance(p.getVector3fMap()), config_.plane_distance_threshold);
+  }
+}
+
+TEST_P(RealCapture, ClusterIsAnObjectOnTheTable) {
+  ASSERT_GE(static_cast<int>(pre_.bag_cloud->size()), config_.min_cluster_size);
+  // An object: its points rise between 1 cm and 40 cm above the table, and the table
+  // extends under it (table inliers within 10 cm of its footprint centre).
+  float top = 0.0f;
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+  for (const auto& p : pre_.bag_cloud->points) {
+    top = std::max(top, pre_.table.signedDistance(p.getVector3fMap()));
+    centroid += p.getVector3fMap();
+  }
+  centroid /= static_cast<float>(pre_.bag_cloud->size());
+  EXPECT_GT(top, 0.01f);
+  EXPECT_LT(top, 0.40f);
+  const Eigen::Vector3f foot = centroid - pre_.table.signedDistance(centroid) * pre_.table.normal;
+  int table_points_below = 0;
+  for (const auto& p : cloud_->points) {
+    const Eigen::Vector3f q = p.getVector3fMap();
+    if (q.allFinite() && std::abs(pre_.table.signedDistance(q)) <= config_.plane_distance_threshold &&
+        (q - foot).norm() < 0.10f) {
+      ++table_points_below;
+    }
+  }
+  EXPECT_GT(table_points_below, 100);
+}
+
+TEST_P(RealCapture, GraspPointLiesOnTheObjectAndFacesTheCamera) {
+  for (bp::Strategy s : {bp::Strategy::kNormalError, bp::Strategy::kZError, bp::Strategy::kAscc}) {
+    bp::GraspConfig grasp_config;
+    grasp_config.strategy = s;
+    const bp::GraspResult grasp = bp::computeCloudGrasps(pre_.bag_cloud, pre_.table, grasp_config);
+    ASSERT_FALSE(grasp.candidates.empty()) << bp::toString(s);
+    const bp::GraspCandidate& best = grasp.candidates.front();
+    ASSERT_GE(best.index, 0);
+    EXPECT_EQ((pre_.bag_cloud->points[best.index].getVector3fMap() - best.position).norm(), 0.0f);
+    EXPECT_GT(best.normal.dot(-best.position), 0.0f) << bp::toString(s);
+    EXPECT_NEAR(best.normal.norm(), 1.0f, 1e-4f);
+    EXPECT_GT(best.neighbours, grasp_config.scoring.min_neighbours);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Captures, RealCapture,
+                         ::testing::Values("table_scene_mug_stereo_textured", "milk_cartoon_all_small_clorox"));
