@@ -38,10 +38,7 @@ cup:
 
 vacuum:
   pump_max_vacuum: {value: 52000.0, unit: Pa, source: "the paper: venturi pump ~52 kPa"}
-  pump_max_flow: {value: 3.3e-4, unit: m^3/s, source: "assumed: small single-stage venturi, ~20 NL/min free suction flow (catalogue class of a 52 kPa venturi)"}
-  discharge_coefficient: {value: 0.6, unit: "1", source: "orifice discharge coefficient (fluid mechanics textbooks)"}
-  air_density: {value: 1.2, unit: kg/m^3, source: "air at 20 degC"}
-  seal_detect_vacuum: {value: 20000.0, unit: Pa, source: "assumed: vacuum switch set point at ~40 % of the pump's vacuum, below which the controller reports no seal"}
+  seal_detect_vacuum: {value: 20000.0, unit: Pa, source: "assumed: vacuum switch set point at ~40 % of the pump's vacuum, below which the controller reports no seal; a seal that passes the geometric checks reaches the pump vacuum (venturi at zero flow)"}
 
 hold:
   gravity: {value: 9.81, unit: m/s^2, source: "standard gravity"}
