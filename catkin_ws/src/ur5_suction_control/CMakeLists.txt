@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.10)
+project(ur5_suction_control)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp roslib bag_msgs std_msgs geometry_msgs sensor_msgs trajectory_msgs
+  tf2 tf2_ros tf2_geometry_msgs tf2_eigen)
+find_package(orocos_kdl REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Eigen3 REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS roscpp bag_msgs std_msgs geometry_msgs sensor_msgs trajectory_msgs tf2 tf2_ros
+  DEPENDS orocos_kdl urdfdom)
+
+# ---- ROS-free core: KDL + urdfdom + Eigen + yaml-cpp (+ POSIX sockets for URScript)
+add_library(${PROJECT_NAME}_core
+  src/types.cpp src/ur_dh.cpp src/robot_model.cpp src/ik_solver.cpp src/checks.cpp
+  src/trajectory.cpp src/sim_backend.cpp src/pick_sequence.cpp src/urscript_backend.cpp)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include
+  ${EIGEN3_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
+  yaml-cpp pthread)
+target_compile_definitions(${PROJECT_NAME}_core PUBLIC
+  UR5SC_DEFAULT_URDF="${PROJECT_SOURCE_DIR}/urdf/ur5_suction.urdf"
+  UR5SC_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/controller.yaml")
+
+# ---- CLI tools (core only)
+add_executable(ik_cli src/tools/ik_cli.cpp)
+target_link_libraries(ik_cli ${PROJECT_NAME}_core)
+add_executable(ik_bench src/tools/ik_bench.cpp)
+target_link_libraries(ik_bench ${PROJECT_NAME}_core)
+
+# ---- ROS node (thin wrapper)
+add_executable(controller_node src/ros/controller_node.cpp)
+target_include_directories(controller_node PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(controller_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(controller_node ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS ${PROJECT_NAME}_core ik_cli ik_bench controller_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY urdf config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  find_package(kdl_parser REQUIRED)
+  # Core gtests link only the core library (no ROS).
+  catkin_add_gtest(test_kinematics test/test_kinematics.cpp)
+  target_link_libraries(test_kinematics ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_planning test/test_planning.cpp)
+  target_link_libraries(test_planning ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_pick_sequence test/test_pick_sequence.cpp)
+  target_link_libraries(test_pick_sequence ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_urscript test/test_urscript.cpp)
+  target_link_libraries(test_urscript ${PROJECT_NAME}_core)
+  # Our URDF->KDL conversion against Debian's kdl_parser (which links roscpp: test only).
+  catkin_add_gtest(test_kdl_parser_equivalence test/test_kdl_parser_equivalence.cpp)
+  target_include_directories(test_kdl_parser_equivalence PRIVATE ${kdl_parser_INCLUDE_DIRS})
+  target_link_libraries(test_kdl_parser_equivalence ${PROJECT_NAME}_core ${kdl_parser_LIBRARIES})
+  add_rostest(test/controller_sim.test)
+endif()

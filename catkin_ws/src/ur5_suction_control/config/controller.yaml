@@ -1,0 +1,69 @@
+# ur5_suction_control: cell, limits, thresholds. SI units (m, rad, s, Pa).
+# Read once by the controller core (ControllerConfig); a missing or bad key is a hard
+# error naming the key.
+frames:
+  base: base_link
+  tcp: suction_cup
+joint_names: [shoulder_pan_joint, shoulder_lift_joint, elbow_joint,
+              wrist_1_joint, wrist_2_joint, wrist_3_joint]
+
+limits:
+  # Planning limits; the URDF's own limits (+-2 pi, elbow +-pi, pi rad/s) bound them.
+  max_joint_velocity: [1.5, 1.5, 1.5, 2.0, 2.0, 2.0]       # rad/s (UR5 hardware: 3.14)
+  max_joint_acceleration: [3.0, 3.0, 3.0, 4.0, 4.0, 4.0]   # rad/s^2
+  max_tcp_speed: 0.25          # m/s along Cartesian lines
+  max_tcp_acceleration: 1.0    # m/s^2 along Cartesian lines
+  sample_time: 0.008           # s, trajectory sample period (UR: 125 Hz)
+
+ik:
+  position_tolerance: 1.0e-7   # m, every answer verified by FK
+  orientation_tolerance: 1.0e-7  # rad
+  refine_iterations: 20        # KDL Newton steps on each closed-form seed
+  random_restarts: 30          # KDL NR restarts if no closed-form seed converged
+  restart_iterations: 60
+
+singularity:
+  min_abs_sin_q5: 0.05         # wrist singularity (|sin q5|)
+  min_abs_sin_q3: 0.05         # elbow singularity (|sin q3|, arm stretched or folded)
+  min_wrist_center_radius: 0.08  # m, shoulder singularity (wrist centre near joint-1 axis)
+  min_manipulability: 1.0e-3   # sqrt(det(J J^T)), J with translation rows in m
+
+collision:
+  margin: 0.01                 # m, clearance added to every capsule radius
+  table_z: 0.0                 # table top plane z in base_link
+  table_exempt_links: [base_link, shoulder_link]  # mounted on the table
+  path_joint_step: 0.02        # rad, max joint change between checked configurations
+  boxes:                       # axis-aligned boxes in base_link: centre, size
+    - {name: camera_post, center: [0.50, 0.45, 0.50], size: [0.05, 0.05, 1.00]}
+    - {name: bin_wall_north, center: [0.0, -0.40, 0.075], size: [0.40, 0.01, 0.15]}
+    - {name: bin_wall_south, center: [0.0, -0.70, 0.075], size: [0.40, 0.01, 0.15]}
+    - {name: bin_wall_east, center: [0.20, -0.55, 0.075], size: [0.01, 0.30, 0.15]}
+    - {name: bin_wall_west, center: [-0.20, -0.55, 0.075], size: [0.01, 0.30, 0.15]}
+
+safety:
+  # Every TCP target (and every TCP position along every planned path) must lie in this
+  # box; z below table_z + min_tcp_height is "below_table".
+  workspace_min: [-0.90, -0.90, 0.0]
+  workspace_max: [0.90, 0.90, 1.00]
+  min_tcp_height: 0.0          # m above the table plane
+
+pick:
+  pregrasp_distance: 0.10      # m, back along the grasp normal
+  push_depth: 0.01             # m past the surface (paper: 1 cm)
+  lift_distance: 0.15          # m, retreat along the grasp normal after the seal
+  line_step: 0.004             # m, Cartesian sample spacing for approach / lift
+  max_line_joint_step: 0.15    # rad, continuity: larger change between samples = flip
+  approach_speed: 0.05         # m/s, approach and push
+  seal_pressure_threshold: 30000.0   # Pa below ambient: seal made / kept
+  no_seal_pressure: 5000.0     # Pa: below this at the timeout = "no_seal", else "timeout"
+  seal_timeout: 1.0            # s to wait for the seal
+  release_time: 0.5            # s vacuum off before leaving the place pose
+  motion_timeout_factor: 1.5   # backend must finish a trajectory within factor*duration+1 s
+  place_position: [0.0, -0.55, 0.35]     # m, above the bin centre
+  place_quat_xyzw: [1.0, 0.0, 0.0, 0.0]  # tool +z pointing down
+  home_joints: [2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0]  # TCP ~(0.40, 0, 0.40), tool down, elbow up
+
+sim:
+  dt: 0.008                    # s, integration step (simulated)
+  vacuum_rise_time_constant: 0.08  # s, first-order pressure rise after a seal
+  vacuum_decay_time_constant: 0.05 # s, pressure decay after release / seal loss

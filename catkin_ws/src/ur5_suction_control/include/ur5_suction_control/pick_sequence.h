@@ -1,0 +1,99 @@
+// The pick sequence: pre-grasp above the bag along the normal -> approach -> push past
+// the surface -> vacuum on -> wait for the seal -> lift along the normal -> place ->
+// release -> home. Everything is planned and checked (IK, singularity, collision,
+// safety envelope, limits) before the first motion; each step fails with a named cause.
+#pragma once
+#include <functional>
+#include <memory>
+#include "ur5_suction_control/backend.h"
+#include "ur5_suction_control/checks.h"
+#include "ur5_suction_control/ik_solver.h"
+
+namespace ur5sc {
+
+struct PickConfig {
+  double pregrasp_distance = 0.10;
+  double push_depth = 0.01;
+  double lift_distance = 0.15;
+  double line_step = 0.004;
+  double max_line_joint_step = 0.15;
+  double approach_speed = 0.05;
+  double seal_pressure_threshold = 30000.0;
+  double no_seal_pressure = 5000.0;
+  double seal_timeout = 1.0;
+  double release_time = 0.5;
+  double motion_timeout_factor = 1.5;
+  Eigen::Vector3d place_position{0.0, -0.55, 0.35};
+  Eigen::Quaterniond place_orientation{0.0, 1.0, 0.0, 0.0};  // (w, x, y, z)
+  JointVector home_joints;
+  PickConfig() { home_joints << 2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0; }
+};
+
+struct ControllerConfig {
+  std::string base_frame = "base_link", tcp_frame = "suction_cup";
+  std::vector<std::string> joint_names;
+  TrajectoryLimits limits;
+  IkConfig ik;
+  SingularityConfig singularity;
+  CollisionConfig collision;
+  SafetyConfig safety;
+  PickConfig pick;
+  struct {
+    double dt = 0.008, rise_tau = 0.08, decay_tau = 0.05;
+  } sim;
+};
+// Reads config/controller.yaml; throws std::runtime_error naming the bad/missing key.
+ControllerConfig loadControllerConfig(const std::string& yaml_path);
+// Range checks; throws naming the parameter.
+void validateConfig(const ControllerConfig& cfg);
+
+struct PickPlan {
+  Pose grasp, pregrasp, pushed, lifted, place;
+  Eigen::Vector3d approach;  // tool +z, into the surface
+  Trajectory to_pregrasp, approach_line, retreat_line, lift_line, to_place, to_home;
+};
+
+struct PickOutcome {
+  bool success = false;
+  std::string cause, detail, failed_step;
+  int attempts = 0;
+  int grasp_index = -1;      // which of the given grasps was used
+  double cycle_time = 0.0;   // backend seconds (simulated seconds for sim)
+  bool moved = false;        // any motion was commanded
+};
+
+class PickSequencer {
+ public:
+  PickSequencer(std::shared_ptr<const RobotModel> model, const ControllerConfig& cfg);
+  // Plans every motion of a pick from q_current; fails with the named cause and step.
+  Status plan(const Pose& grasp, const JointVector& q_current, PickPlan& out,
+              std::string& failed_step);
+  // Tries the grasps in order until one plans, then executes it on the backend.
+  PickOutcome run(const std::vector<Pose>& grasps, Backend& backend);
+  // Called with each trajectory just before it is executed (for publishing).
+  std::function<void(const Trajectory&)> on_trajectory;
+  // Called on vacuum command changes (for publishing the suction command).
+  std::function<void(bool)> on_vacuum;
+  IkSolver& ik() { return ik_; }
+  const ControllerConfig& config() const { return cfg_; }
+  const CollisionChecker& collision() const { return collision_; }
+  const SafetyEnvelope& safety() const { return safety_; }
+
+ private:
+  Status planJointMove(const std::string& name, const JointVector& from, const Pose& target,
+                       Trajectory& out, JointVector& q_end);
+  Status planJointMoveTo(const std::string& name, const JointVector& from,
+                         const JointVector& to, Trajectory& out);
+  Status planCartesian(const std::string& name, const JointVector& from, const Pose& target,
+                       double speed, Trajectory& out);
+  Status finish(const std::string& name, Trajectory& tr);  // collision + envelope checks
+  Status exec(Backend& b, const Trajectory& tr, ExecOptions opts);
+
+  std::shared_ptr<const RobotModel> model_;
+  ControllerConfig cfg_;
+  IkSolver ik_;
+  CollisionChecker collision_;
+  SafetyEnvelope safety_;
+};
+
+}  // namespace ur5sc

@@ -1,0 +1,389 @@
+#include "ur5_suction_control/pick_sequence.h"
+#include <yaml-cpp/yaml.h>
+#include <cmath>
+#include <stdexcept>
+
+namespace ur5sc {
+
+// ---------------------------------------------------------------- configuration
+namespace {
+YAML::Node need(const YAML::Node& n, const std::string& key, const std::string& path) {
+  if (!n || !n.IsMap() || !n[key]) throw std::runtime_error("config: missing key '" + path + key + "'");
+  return n[key];
+}
+double num(const YAML::Node& n, const std::string& key, const std::string& path) {
+  try {
+    return need(n, key, path).as<double>();
+  } catch (const YAML::Exception&) {
+    throw std::runtime_error("config: '" + path + key + "' must be a number");
+  }
+}
+std::vector<double> vec(const YAML::Node& n, const std::string& key, const std::string& path,
+                        size_t len) {
+  std::vector<double> v;
+  try {
+    v = need(n, key, path).as<std::vector<double>>();
+  } catch (const YAML::Exception&) {
+    throw std::runtime_error("config: '" + path + key + "' must be a list of numbers");
+  }
+  if (v.size() != len)
+    throw std::runtime_error("config: '" + path + key + "' must have " + std::to_string(len) +
+                             " elements, has " + std::to_string(v.size()));
+  return v;
+}
+Eigen::Vector3d v3(const YAML::Node& n, const std::string& key, const std::string& path) {
+  const auto v = vec(n, key, path, 3);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+JointVector v6(const YAML::Node& n, const std::string& key, const std::string& path) {
+  const auto v = vec(n, key, path, 6);
+  JointVector q;
+  for (int i = 0; i < 6; ++i) q[i] = v[i];
+  return q;
+}
+void positive(double v, const std::string& name) {
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw std::runtime_error("config: '" + name + "' must be > 0 (got " + std::to_string(v) + ")");
+}
+void nonneg(double v, const std::string& name) {
+  if (!(v >= 0.0) || !std::isfinite(v))
+    throw std::runtime_error("config: '" + name + "' must be >= 0 (got " + std::to_string(v) + ")");
+}
+}  // namespace
+
+ControllerConfig loadControllerConfig(const std::string& yaml_path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(yaml_path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error("config: cannot read '" + yaml_path + "': " + e.what());
+  }
+  ControllerConfig c;
+  const auto fr = need(root, "frames", "");
+  c.base_frame = need(fr, "base", "frames.").as<std::string>();
+  c.tcp_frame = need(fr, "tcp", "frames.").as<std::string>();
+  c.joint_names = need(root, "joint_names", "").as<std::vector<std::string>>();
+  const auto li = need(root, "limits", "");
+  c.limits.max_velocity = v6(li, "max_joint_velocity", "limits.");
+  c.limits.max_acceleration = v6(li, "max_joint_acceleration", "limits.");
+  c.limits.max_tcp_speed = num(li, "max_tcp_speed", "limits.");
+  c.limits.max_tcp_acceleration = num(li, "max_tcp_acceleration", "limits.");
+  c.limits.sample_time = num(li, "sample_time", "limits.");
+  const auto ik = need(root, "ik", "");
+  c.ik.position_tolerance = num(ik, "position_tolerance", "ik.");
+  c.ik.orientation_tolerance = num(ik, "orientation_tolerance", "ik.");
+  c.ik.refine_iterations = static_cast<int>(num(ik, "refine_iterations", "ik."));
+  c.ik.random_restarts = static_cast<int>(num(ik, "random_restarts", "ik."));
+  c.ik.restart_iterations = static_cast<int>(num(ik, "restart_iterations", "ik."));
+  const auto si = need(root, "singularity", "");
+  c.singularity.min_abs_sin_q5 = num(si, "min_abs_sin_q5", "singularity.");
+  c.singularity.min_abs_sin_q3 = num(si, "min_abs_sin_q3", "singularity.");
+  c.singularity.min_wrist_center_radius = num(si, "min_wrist_center_radius", "singularity.");
+  c.singularity.min_manipulability = num(si, "min_manipulability", "singularity.");
+  const auto co = need(root, "collision", "");
+  c.collision.margin = num(co, "margin", "collision.");
+  c.collision.table_z = num(co, "table_z", "collision.");
+  c.collision.table_exempt_links =
+      need(co, "table_exempt_links", "collision.").as<std::vector<std::string>>();
+  c.collision.path_joint_step = num(co, "path_joint_step", "collision.");
+  const auto boxes = need(co, "boxes", "collision.");
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const std::string p = "collision.boxes[" + std::to_string(i) + "].";
+    Box b;
+    b.name = need(boxes[i], "name", p).as<std::string>();
+    b.center = v3(boxes[i], "center", p);
+    b.size = v3(boxes[i], "size", p);
+    for (int k = 0; k < 3; ++k) positive(b.size[k], p + "size");
+    c.collision.boxes.push_back(b);
+  }
+  const auto sa = need(root, "safety", "");
+  c.safety.workspace_min = v3(sa, "workspace_min", "safety.");
+  c.safety.workspace_max = v3(sa, "workspace_max", "safety.");
+  c.safety.min_tcp_height = num(sa, "min_tcp_height", "safety.");
+  c.safety.table_z = c.collision.table_z;
+  const auto pk = need(root, "pick", "");
+  c.pick.pregrasp_distance = num(pk, "pregrasp_distance", "pick.");
+  c.pick.push_depth = num(pk, "push_depth", "pick.");
+  c.pick.lift_distance = num(pk, "lift_distance", "pick.");
+  c.pick.line_step = num(pk, "line_step", "pick.");
+  c.pick.max_line_joint_step = num(pk, "max_line_joint_step", "pick.");
+  c.pick.approach_speed = num(pk, "approach_speed", "pick.");
+  c.pick.seal_pressure_threshold = num(pk, "seal_pressure_threshold", "pick.");
+  c.pick.no_seal_pressure = num(pk, "no_seal_pressure", "pick.");
+  c.pick.seal_timeout = num(pk, "seal_timeout", "pick.");
+  c.pick.release_time = num(pk, "release_time", "pick.");
+  c.pick.motion_timeout_factor = num(pk, "motion_timeout_factor", "pick.");
+  c.pick.place_position = v3(pk, "place_position", "pick.");
+  const auto qv = vec(pk, "place_quat_xyzw", "pick.", 4);
+  c.pick.place_orientation = Eigen::Quaterniond(qv[3], qv[0], qv[1], qv[2]);
+  c.pick.home_joints = v6(pk, "home_joints", "pick.");
+  const auto sm = need(root, "sim", "");
+  c.sim.dt = num(sm, "dt", "sim.");
+  c.sim.rise_tau = num(sm, "vacuum_rise_time_constant", "sim.");
+  c.sim.decay_tau = num(sm, "vacuum_decay_time_constant", "sim.");
+  validateConfig(c);
+  return c;
+}
+
+void validateConfig(const ControllerConfig& c) {
+  if (c.joint_names.size() != 6) throw std::runtime_error("config: 'joint_names' must have 6 names");
+  for (int i = 0; i < 6; ++i) {
+    positive(c.limits.max_velocity[i], "limits.max_joint_velocity");
+    positive(c.limits.max_acceleration[i], "limits.max_joint_acceleration");
+  }
+  positive(c.limits.max_tcp_speed, "limits.max_tcp_speed");
+  positive(c.limits.max_tcp_acceleration, "limits.max_tcp_acceleration");
+  positive(c.limits.sample_time, "limits.sample_time");
+  positive(c.ik.position_tolerance, "ik.position_tolerance");
+  positive(c.ik.orientation_tolerance, "ik.orientation_tolerance");
+  nonneg(c.ik.random_restarts, "ik.random_restarts");
+  nonneg(c.singularity.min_abs_sin_q5, "singularity.min_abs_sin_q5");
+  nonneg(c.singularity.min_abs_sin_q3, "singularity.min_abs_sin_q3");
+  nonneg(c.singularity.min_wrist_center_radius, "singularity.min_wrist_center_radius");
+  nonneg(c.singularity.min_manipulability, "singularity.min_manipulability");
+  nonneg(c.collision.margin, "collision.margin");
+  positive(c.collision.path_joint_step, "collision.path_joint_step");
+  for (int i = 0; i < 3; ++i)
+    if (!(c.safety.workspace_min[i] < c.safety.workspace_max[i]))
+      throw std::runtime_error("config: 'safety.workspace_min' must be < 'safety.workspace_max'");
+  positive(c.pick.pregrasp_distance, "pick.pregrasp_distance");
+  nonneg(c.pick.push_depth, "pick.push_depth");
+  positive(c.pick.lift_distance, "pick.lift_distance");
+  positive(c.pick.line_step, "pick.line_step");
+  positive(c.pick.max_line_joint_step, "pick.max_line_joint_step");
+  positive(c.pick.approach_speed, "pick.approach_speed");
+  positive(c.pick.seal_pressure_threshold, "pick.seal_pressure_threshold");
+  nonneg(c.pick.no_seal_pressure, "pick.no_seal_pressure");
+  if (c.pick.no_seal_pressure > c.pick.seal_pressure_threshold)
+    throw std::runtime_error("config: 'pick.no_seal_pressure' must be <= 'pick.seal_pressure_threshold'");
+  positive(c.pick.seal_timeout, "pick.seal_timeout");
+  nonneg(c.pick.release_time, "pick.release_time");
+  if (!(c.pick.motion_timeout_factor >= 1.0))
+    throw std::runtime_error("config: 'pick.motion_timeout_factor' must be >= 1");
+  if (std::fabs(c.pick.place_orientation.norm() - 1.0) > 1e-3)
+    throw std::runtime_error("config: 'pick.place_quat_xyzw' must be a unit quaternion");
+  positive(c.sim.dt, "sim.dt");
+  positive(c.sim.rise_tau, "sim.vacuum_rise_time_constant");
+  positive(c.sim.decay_tau, "sim.vacuum_decay_time_constant");
+}
+
+// ---------------------------------------------------------------- planning
+PickSequencer::PickSequencer(std::shared_ptr<const RobotModel> model, const ControllerConfig& cfg)
+    : model_(model), cfg_(cfg), ik_(model, cfg.ik), collision_(model, cfg.collision),
+      safety_(model, cfg.safety, cfg.limits.max_velocity) {
+  for (int i = 0; i < kDof; ++i)
+    if (cfg_.limits.max_velocity[i] > model_->velocityLimits()[i])
+      cfg_.limits.max_velocity[i] = model_->velocityLimits()[i];  // URDF limit bounds it
+}
+
+Status PickSequencer::finish(const std::string& name, Trajectory& tr) {
+  tr.name = name;
+  Status s = collision_.checkPath(tr.path);
+  if (s.ok) s = safety_.checkTrajectory(tr);
+  return s;
+}
+
+Status PickSequencer::planJointMoveTo(const std::string& name, const JointVector& from,
+                                      const JointVector& to, Trajectory& out) {
+  Status s = checkSingularity(*model_, to, cfg_.singularity);
+  if (!s.ok) return s;
+  out = timeParameterize({from, to}, cfg_.limits);
+  out.cartesian = false;
+  return finish(name, out);
+}
+
+Status PickSequencer::planJointMove(const std::string& name, const JointVector& from,
+                                    const Pose& target, Trajectory& out, JointVector& q_end) {
+  Status s = safety_.checkTarget(target);
+  if (!s.ok) return s;
+  // Nearest solution first; if it is singular or collides, try the others.
+  const std::vector<JointVector> sols = ik_.solveAll(target, from);
+  if (sols.empty()) {
+    const IkResult r = ik_.solve(target, from);  // with random restarts
+    if (!r.ok) return Status::Fail("unreachable", r.detail);
+    q_end = r.q;
+    return planJointMoveTo(name, from, q_end, out);
+  }
+  Status first;
+  for (size_t i = 0; i < sols.size(); ++i) {
+    s = planJointMoveTo(name, from, sols[i], out);
+    if (s.ok) {
+      q_end = sols[i];
+      return s;
+    }
+    if (i == 0) first = s;
+  }
+  return first;
+}
+
+Status PickSequencer::planCartesian(const std::string& name, const JointVector& from,
+                                    const Pose& target, double speed, Trajectory& out) {
+  Status s = safety_.checkTarget(target);
+  if (!s.ok) return s;
+  std::vector<JointVector> path;
+  double length = 0.0;
+  s = planLine(ik_, from, target, cfg_.pick.line_step, cfg_.pick.max_line_joint_step,
+               &cfg_.singularity, path, length);
+  if (!s.ok) return s;
+  out = timeParameterize(path, cfg_.limits, length, speed);
+  out.cartesian = true;
+  return finish(name, out);
+}
+
+Status PickSequencer::plan(const Pose& grasp, const JointVector& q0, PickPlan& p,
+                           std::string& step) {
+  step = "input";
+  if (!grasp.matrix().allFinite() ||
+      std::fabs(grasp.linear().determinant() - 1.0) > 1e-6)
+    return Status::Fail("invalid_input", "grasp pose is not finite or not a rotation");
+  p.grasp = grasp;
+  p.approach = grasp.linear().col(2);
+  p.pregrasp = grasp;
+  p.pregrasp.translation() -= cfg_.pick.pregrasp_distance * p.approach;
+  p.pushed = grasp;
+  p.pushed.translation() += cfg_.pick.push_depth * p.approach;
+  p.lifted = p.pushed;
+  p.lifted.translation() -= (cfg_.pick.push_depth + cfg_.pick.lift_distance) * p.approach;
+  p.place = makePose(cfg_.pick.place_position, cfg_.pick.place_orientation);
+  Status s;
+  step = "grasp";  // the contact and pushed points must be in the envelope too
+  if (!(s = safety_.checkTarget(p.grasp)).ok) return s;
+  if (!(s = safety_.checkTarget(p.pushed)).ok) return s;
+  step = "pre_grasp";
+  JointVector q_pre;
+  if (!(s = planJointMove("pre_grasp", q0, p.pregrasp, p.to_pregrasp, q_pre)).ok) return s;
+  step = "approach";
+  if (!(s = planCartesian("approach", q_pre, p.pushed, cfg_.pick.approach_speed, p.approach_line)).ok)
+    return s;
+  const JointVector q_pushed = p.approach_line.q.back();
+  step = "retreat";
+  if (!(s = planCartesian("retreat", q_pushed, p.pregrasp, cfg_.pick.approach_speed, p.retreat_line)).ok)
+    return s;
+  step = "lift";
+  if (!(s = planCartesian("lift", q_pushed, p.lifted, 0.0, p.lift_line)).ok) return s;
+  step = "place";
+  JointVector q_place;
+  if (!(s = planJointMove("place", p.lift_line.q.back(), p.place, p.to_place, q_place)).ok) return s;
+  step = "home";
+  if (!model_->withinLimits(cfg_.pick.home_joints))
+    return Status::Fail("unreachable", "home_joints outside the joint limits");
+  if (!(s = safety_.checkTarget(model_->fk(cfg_.pick.home_joints))).ok) return s;
+  if (!(s = planJointMoveTo("home", q_place, cfg_.pick.home_joints, p.to_home)).ok) return s;
+  step = "";
+  return Status::Ok();
+}
+
+// ---------------------------------------------------------------- execution
+Status PickSequencer::exec(Backend& b, const Trajectory& tr, ExecOptions opts) {
+  // The envelope once more, right before the hardware sees it ("whatever sent it").
+  Status s = safety_.checkTrajectory(tr);
+  if (!s.ok) return s;
+  opts.timeout = tr.duration() * cfg_.pick.motion_timeout_factor + 1.0;
+  if (on_trajectory) on_trajectory(tr);
+  return b.execute(tr, opts);
+}
+
+PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b) {
+  PickOutcome out;
+  const double t0 = b.now();
+  if (grasps.empty()) {
+    out.cause = "invalid_input";
+    out.detail = "no grasp pose given";
+    out.failed_step = "input";
+    return out;
+  }
+  PickPlan plan;
+  Status s;
+  std::string step;
+  const JointVector q0 = b.jointPositions();
+  std::string details;
+  for (size_t i = 0; i < grasps.size(); ++i) {
+    ++out.attempts;
+    s = this->plan(grasps[i], q0, plan, step);
+    if (s.ok) {
+      out.grasp_index = static_cast<int>(i);
+      break;
+    }
+    details += (details.empty() ? "" : "; ") + std::string("grasp ") + std::to_string(i) +
+               ": step=" + step + ": " + s.detail;
+  }
+  auto fail = [&](const Status& st, const std::string& stp) {
+    out.success = false;
+    out.cause = st.cause;
+    out.failed_step = stp;
+    out.detail = "step=" + stp + ": " + st.detail;
+    const std::string diag = b.diagnosis();
+    if (!diag.empty()) out.detail += " [" + diag + "]";
+    out.cycle_time = b.now() - t0;
+    return out;
+  };
+  if (out.grasp_index < 0) {
+    out.cause = s.cause;
+    out.failed_step = step;
+    out.detail = details;
+    return out;
+  }
+  const PickConfig& pc = cfg_.pick;
+  ExecOptions plain;
+  out.moved = true;
+  if (!(s = exec(b, plan.to_pregrasp, plain)).ok) return fail(s, "pre_grasp");
+  if (!(s = exec(b, plan.approach_line, plain)).ok) return fail(s, "approach");
+  VacuumContext ctx;
+  ctx.cup_center = plan.grasp.translation();
+  ctx.approach = plan.approach;
+  ctx.push_depth = pc.push_depth;
+  ctx.transport_time = plan.lift_line.duration() + plan.to_place.duration();
+  if (on_vacuum) on_vacuum(true);
+  if (!(s = b.setVacuum(true, ctx)).ok) return fail(s, "vacuum_on");
+  // Seal wait.
+  const double tw = b.now();
+  double p = b.vacuumPressure();
+  while (p < pc.seal_pressure_threshold && b.now() - tw < pc.seal_timeout) {
+    b.wait(std::min(cfg_.sim.dt, pc.seal_timeout - (b.now() - tw) + 1e-9));
+    p = b.vacuumPressure();
+  }
+  if (p < pc.seal_pressure_threshold) {
+    if (on_vacuum) on_vacuum(false);
+    b.setVacuum(false, ctx);
+    const Status r = exec(b, plan.retreat_line, plain);  // back off the bag
+    Status f = p < pc.no_seal_pressure
+                   ? Status::Fail("no_seal", "vacuum pressure " + std::to_string(p) +
+                                                 " Pa after " + std::to_string(pc.seal_timeout) +
+                                                 " s (no seal below " +
+                                                 std::to_string(pc.no_seal_pressure) + " Pa)")
+                   : Status::Fail("timeout", "vacuum pressure " + std::to_string(p) +
+                                                 " Pa did not reach the seal threshold " +
+                                                 std::to_string(pc.seal_pressure_threshold) +
+                                                 " Pa within " + std::to_string(pc.seal_timeout) + " s");
+    if (!r.ok) f.detail += "; retreat failed: " + r.cause + " " + r.detail;
+    return fail(f, "seal");
+  }
+  ExecOptions monitored;
+  monitored.monitor_vacuum = true;
+  monitored.min_pressure = pc.seal_pressure_threshold;
+  monitored.starts_lift = true;
+  if (!(s = exec(b, plan.lift_line, monitored)).ok) {
+    if (on_vacuum) on_vacuum(false);
+    b.setVacuum(false, ctx);
+    return fail(s, "lift");
+  }
+  monitored.starts_lift = false;
+  if (!(s = exec(b, plan.to_place, monitored)).ok) {
+    if (on_vacuum) on_vacuum(false);
+    b.setVacuum(false, ctx);
+    return fail(s, "place");
+  }
+  if (on_vacuum) on_vacuum(false);
+  if (!(s = b.setVacuum(false, ctx)).ok) return fail(s, "release");
+  b.wait(pc.release_time);
+  if (!(s = exec(b, plan.to_home, plain)).ok) return fail(s, "home");
+  out.success = true;
+  out.cause.clear();
+  out.failed_step.clear();
+  out.detail = "picked with grasp " + std::to_string(out.grasp_index) + " of " +
+               std::to_string(grasps.size());
+  out.cycle_time = b.now() - t0;
+  return out;
+}
+
+}  // namespace ur5sc

@@ -1,0 +1,282 @@
+#include "ur5_suction_control/urscript_backend.h"
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#include <fcntl.h>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace ur5sc {
+
+namespace {
+uint64_t beU64(const uint8_t* p) {
+  uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v = (v << 8) | p[i];
+  return v;
+}
+double beDouble(const uint8_t* p) {
+  const uint64_t v = beU64(p);
+  double d;
+  std::memcpy(&d, &v, 8);
+  return d;
+}
+void putDouble(uint8_t* p, double d) {
+  uint64_t v;
+  std::memcpy(&v, &d, 8);
+  for (int i = 7; i >= 0; --i) {
+    p[i] = static_cast<uint8_t>(v & 0xff);
+    v >>= 8;
+  }
+}
+int connectTcp(const std::string& host, int port, double timeout_s) {
+  addrinfo hints{}, *res = nullptr;
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_STREAM;
+  if (getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &res) != 0 || !res) return -1;
+  int fd = ::socket(res->ai_family, res->ai_socktype | SOCK_NONBLOCK, 0);
+  if (fd < 0) {
+    freeaddrinfo(res);
+    return -1;
+  }
+  int rc = ::connect(fd, res->ai_addr, res->ai_addrlen);
+  freeaddrinfo(res);
+  if (rc < 0 && errno != EINPROGRESS) {
+    ::close(fd);
+    return -1;
+  }
+  pollfd pf{fd, POLLOUT, 0};
+  if (::poll(&pf, 1, static_cast<int>(timeout_s * 1000)) != 1) {
+    ::close(fd);
+    return -1;
+  }
+  int err = 0;
+  socklen_t len = sizeof(err);
+  getsockopt(fd, SOL_SOCKET, SO_ERROR, &err, &len);
+  if (err != 0) {
+    ::close(fd);
+    return -1;
+  }
+  // Back to blocking with a receive timeout.
+  int flags = 0;
+  (void)flags;
+  const int one = 1;
+  setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+  timeval tv{0, 200000};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
+  int fl = fcntl(fd, F_GETFL, 0);
+  fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+  return fd;
+}
+// Reads exactly n bytes; false on EOF/error/stop.
+bool readAll(int fd, uint8_t* buf, size_t n, const std::atomic<bool>& stop) {
+  size_t got = 0;
+  while (got < n) {
+    if (stop.load()) return false;
+    const ssize_t r = ::recv(fd, buf + got, n - got, 0);
+    if (r == 0) return false;
+    if (r < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) continue;
+      return false;
+    }
+    got += static_cast<size_t>(r);
+  }
+  return true;
+}
+std::string fmtJoints(const JointVector& q) {
+  std::ostringstream s;
+  s.precision(8);
+  s << "[";
+  for (int i = 0; i < 6; ++i) s << (i ? ", " : "") << std::fixed << q[i];
+  s << "]";
+  return s.str();
+}
+}  // namespace
+
+bool parseRtPacket(const uint8_t* buf, size_t len, RtState& out) {
+  if (len < kRtOffsetDigitalInputs + 8) return false;
+  const uint32_t size = (uint32_t(buf[0]) << 24) | (uint32_t(buf[1]) << 16) |
+                        (uint32_t(buf[2]) << 8) | uint32_t(buf[3]);
+  if (size != len) return false;
+  out.time = beDouble(buf + kRtOffsetTime);
+  for (int i = 0; i < 6; ++i) {
+    out.q_actual[i] = beDouble(buf + kRtOffsetQActual + 8 * i);
+    out.qd_actual[i] = beDouble(buf + kRtOffsetQdActual + 8 * i);
+  }
+  out.digital_inputs = static_cast<uint64_t>(beDouble(buf + kRtOffsetDigitalInputs));
+  out.digital_outputs =
+      len >= kRtOffsetDigitalOutputs + 8 ? static_cast<uint64_t>(beDouble(buf + kRtOffsetDigitalOutputs)) : 0;
+  return out.q_actual.allFinite();
+}
+
+std::vector<uint8_t> encodeRtPacket(const RtState& s, size_t size) {
+  std::vector<uint8_t> b(std::max(size, kRtOffsetDigitalOutputs + 8), 0);
+  const uint32_t n = static_cast<uint32_t>(b.size());
+  b[0] = n >> 24; b[1] = (n >> 16) & 0xff; b[2] = (n >> 8) & 0xff; b[3] = n & 0xff;
+  putDouble(&b[kRtOffsetTime], s.time);
+  for (int i = 0; i < 6; ++i) {
+    putDouble(&b[12 + 8 * i], s.q_actual[i]);  // q_target = q_actual in the fake
+    putDouble(&b[kRtOffsetQActual + 8 * i], s.q_actual[i]);
+    putDouble(&b[kRtOffsetQdActual + 8 * i], s.qd_actual[i]);
+  }
+  putDouble(&b[kRtOffsetDigitalInputs], static_cast<double>(s.digital_inputs));
+  putDouble(&b[kRtOffsetDigitalOutputs], static_cast<double>(s.digital_outputs));
+  return b;
+}
+
+UrScriptBackend::UrScriptBackend(const UrScriptConfig& cfg)
+    : cfg_(cfg), t0_(std::chrono::steady_clock::now()) {
+  rt_thread_ = std::thread([this] { rtLoop(); });
+}
+
+UrScriptBackend::~UrScriptBackend() {
+  stop_ = true;
+  if (rt_thread_.joinable()) rt_thread_.join();
+  if (script_fd_ >= 0) ::close(script_fd_);
+}
+
+void UrScriptBackend::rtLoop() {
+  std::vector<uint8_t> buf;
+  bool first = true;
+  while (!stop_) {
+    const int fd = connectTcp(cfg_.host, cfg_.rt_port, 0.5);
+    if (fd < 0) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(cfg_.reconnect_interval));
+      continue;
+    }
+    if (!first) ++reconnects_;
+    first = false;
+    rt_fd_ = fd;
+    while (!stop_) {
+      uint8_t hdr[4];
+      if (!readAll(fd, hdr, 4, stop_)) break;
+      const uint32_t size = (uint32_t(hdr[0]) << 24) | (uint32_t(hdr[1]) << 16) |
+                            (uint32_t(hdr[2]) << 8) | uint32_t(hdr[3]);
+      if (size < 8 || size > 1 << 16) break;  // lost framing: reconnect
+      buf.resize(size);
+      std::memcpy(buf.data(), hdr, 4);
+      if (!readAll(fd, buf.data() + 4, size - 4, stop_)) break;
+      RtState s;
+      if (parseRtPacket(buf.data(), buf.size(), s)) {
+        std::lock_guard<std::mutex> lk(mu_);
+        state_ = s;
+        have_state_ = true;
+        state_time_ = std::chrono::steady_clock::now();
+      }
+    }
+    rt_fd_ = -1;
+    ::close(fd);
+  }
+}
+
+bool UrScriptBackend::latest(RtState& s, double& age) const {
+  std::lock_guard<std::mutex> lk(mu_);
+  if (!have_state_) return false;
+  s = state_;
+  age = std::chrono::duration<double>(std::chrono::steady_clock::now() - state_time_).count();
+  return true;
+}
+
+bool UrScriptBackend::waitForState(double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  RtState s;
+  double age;
+  while (std::chrono::steady_clock::now() < end) {
+    if (latest(s, age) && age < cfg_.state_timeout) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+JointVector UrScriptBackend::jointPositions() {
+  RtState s;
+  double age;
+  return latest(s, age) ? s.q_actual : JointVector::Zero();
+}
+
+Status UrScriptBackend::sendScript(const std::string& body) {
+  const std::string prog = "def bagpick_cmd():\n" + body + "end\n";
+  std::lock_guard<std::mutex> lk(script_mu_);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (script_fd_ < 0) script_fd_ = connectTcp(cfg_.host, cfg_.script_port, 1.0);
+    if (script_fd_ < 0) continue;
+    const ssize_t n = ::send(script_fd_, prog.data(), prog.size(), MSG_NOSIGNAL);
+    if (n == static_cast<ssize_t>(prog.size())) return Status::Ok();
+    ::close(script_fd_);  // dropped: reconnect once and resend
+    script_fd_ = -1;
+    ++reconnects_;
+  }
+  return Status::Fail("backend_error", "cannot send URScript to " + cfg_.host + ":" +
+                                           std::to_string(cfg_.script_port));
+}
+
+std::string UrScriptBackend::movejScript(const JointVector& q, double a, double v) {
+  std::ostringstream s;
+  s << "  movej(" << fmtJoints(q) << ", a=" << a << ", v=" << v << ")\n";
+  return s.str();
+}
+
+std::string UrScriptBackend::movelScript(const JointVector& q, double a, double v) {
+  // movel with a joint vector: the controller takes FK of it as the pose target, so the
+  // TCP moves on a straight line to the same configuration the planner verified.
+  std::ostringstream s;
+  s << "  movel(" << fmtJoints(q) << ", a=" << a << ", v=" << v << ")\n";
+  return s.str();
+}
+
+Status UrScriptBackend::execute(const Trajectory& traj, const ExecOptions& opts) {
+  if (traj.empty()) return Status::Fail("backend_error", "empty trajectory");
+  const JointVector goal = traj.q.back();
+  const double v = std::max(traj.move_speed, 1e-3), a = std::max(traj.move_accel, 1e-3);
+  Status s = sendScript(traj.cartesian ? movelScript(goal, a, v) : movejScript(goal, a, v));
+  if (!s.ok) return s;
+  const double timeout = opts.timeout > 0 ? opts.timeout : traj.duration() * 2 + 2.0;
+  const auto start = std::chrono::steady_clock::now();
+  while (true) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(4));
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    RtState st;
+    double age;
+    const bool have = latest(st, age) && age < cfg_.state_timeout;
+    if (have && opts.monitor_vacuum && vacuumPressure() < opts.min_pressure) {
+      sendScript("  stopj(4.0)\n");
+      return Status::Fail("seal_lost", "vacuum switch opened during '" + traj.name +
+                                           "'; arm stopped (stopj) at " + formatJoints(st.q_actual));
+    }
+    if (have && (st.q_actual - goal).cwiseAbs().maxCoeff() < cfg_.joint_tolerance &&
+        st.qd_actual.cwiseAbs().maxCoeff() < 0.01)
+      return Status::Ok();
+    if (el > timeout) {
+      sendScript("  stopj(4.0)\n");
+      return Status::Fail("timeout", "'" + traj.name + "' did not reach its goal within " +
+                                         std::to_string(timeout) + " s" +
+                                         (have ? "" : " (no robot state)"));
+    }
+  }
+}
+
+Status UrScriptBackend::setVacuum(bool on, const VacuumContext&) {
+  return sendScript("  set_digital_out(" + std::to_string(cfg_.vacuum_output) + ", " +
+                    (on ? "True" : "False") + ")\n");
+}
+
+double UrScriptBackend::vacuumPressure() {
+  RtState s;
+  double age;
+  if (!latest(s, age) || age > cfg_.state_timeout) return 0.0;
+  return ((s.digital_inputs >> cfg_.vacuum_sensor_input) & 1u) ? cfg_.vacuum_switch_pressure : 0.0;
+}
+
+void UrScriptBackend::wait(double seconds) {
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+}
+
+double UrScriptBackend::now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+}
+
+}  // namespace ur5sc

@@ -1,0 +1,32 @@
+#!/usr/bin/env python3
+"""Deterministic stand-in for bag_sim's seal-and-hold oracle (test fixture only).
+
+Serves check_grasp (bag_msgs/CheckGrasp) with rules on the cup centre (base_link):
+  y > 0.20            -> no seal ("edge")
+  y < -0.15           -> seal, but lost 0.5 s after the lift starts ("melting")
+  otherwise           -> seal at 52 kPa that holds.
+"""
+import rospy
+from bag_msgs.srv import CheckGrasp, CheckGraspResponse
+
+
+def handle(req):
+    y = req.cup_center.y
+    r = CheckGraspResponse()
+    if y > 0.20:
+        r.sealed, r.vacuum_pressure, r.success, r.cause = False, 0.0, False, "edge"
+        r.seal_lost_after = -1.0
+    elif y < -0.15:
+        r.sealed, r.vacuum_pressure, r.success, r.cause = True, 52000.0, False, "melting"
+        r.seal_lost_after = 0.5
+    else:
+        r.sealed, r.vacuum_pressure, r.success, r.cause = True, 52000.0, True, ""
+        r.seal_lost_after = -1.0
+    r.detail = "fake oracle rule for y=%.3f" % y
+    return r
+
+
+if __name__ == "__main__":
+    rospy.init_node("fake_oracle")
+    rospy.Service("check_grasp", CheckGrasp, handle)
+    rospy.spin()

@@ -1,0 +1,142 @@
+#!/usr/bin/env python3
+"""rostest: controller_node on the sim backend with the fake oracle."""
+import math
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from bag_msgs.msg import PickResult
+from bag_msgs.srv import Pick, PickRequest
+from geometry_msgs.msg import PoseStamped
+from sensor_msgs.msg import JointState
+
+HOME = [2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0]
+
+
+def pose(frame, x, y, z, q=(1.0, 0.0, 0.0, 0.0)):
+    p = PoseStamped()
+    p.header.frame_id = frame
+    p.pose.position.x, p.pose.position.y, p.pose.position.z = x, y, z
+    p.pose.orientation.x, p.pose.orientation.y, p.pose.orientation.z, p.pose.orientation.w = q
+    return p
+
+
+def seg_dist(p, a, b):
+    ab = [b[i] - a[i] for i in range(3)]
+    ap = [p[i] - a[i] for i in range(3)]
+    L = sum(v * v for v in ab)
+    t = 0.0 if L < 1e-18 else max(0.0, min(1.0, sum(ab[i] * ap[i] for i in range(3)) / L))
+    return math.sqrt(sum((a[i] + t * ab[i] - p[i]) ** 2 for i in range(3)))
+
+
+class ControllerSimTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_controller_sim")
+        cls.lock = threading.Lock()
+        cls.tcp, cls.js, cls.results = [], [], []
+        rospy.Subscriber("tcp_pose", PoseStamped, cls.on_tcp, queue_size=1000)
+        rospy.Subscriber("joint_states", JointState, cls.on_js, queue_size=1000)
+        rospy.Subscriber("pick_result", PickResult, cls.on_result, queue_size=10)
+        cls.grasp_pub = rospy.Publisher("grasp_pose", PoseStamped, queue_size=10)
+        rospy.wait_for_service("pick", timeout=30.0)
+        cls.pick = rospy.ServiceProxy("pick", Pick)
+        time.sleep(1.0)
+
+    @classmethod
+    def on_tcp(cls, m):
+        with cls.lock:
+            cls.tcp.append((m.pose.position.x, m.pose.position.y, m.pose.position.z))
+
+    @classmethod
+    def on_js(cls, m):
+        with cls.lock:
+            cls.js.append(list(m.position))
+
+    @classmethod
+    def on_result(cls, m):
+        with cls.lock:
+            cls.results.append(m)
+
+    def run_pick(self, grasp, fallbacks=()):
+        time.sleep(0.2)
+        with self.lock:
+            self.tcp, self.js = [], []
+            type(self).tcp, type(self).js = self.tcp, self.js
+        req = PickRequest(grasp=grasp, fallbacks=list(fallbacks))
+        res = self.pick(req).result
+        time.sleep(0.3)
+        with self.lock:
+            return res, list(type(self).tcp), list(type(self).js)
+
+    def test_a_success_in_another_frame(self):
+        # table_frame = base_link shifted by +0.1 m in x (static TF in the .test file).
+        res, tcp, js = self.run_pick(pose("table_frame", 0.40, 0.05, 0.05))
+        self.assertTrue(res.success, res.cause + ": " + res.detail)
+        self.assertEqual(res.cause, "")
+        self.assertEqual(res.grasp_pose.header.frame_id, "base_link")
+        self.assertAlmostEqual(res.grasp_pose.pose.position.x, 0.50, places=6)
+        self.assertGreater(res.cycle_time, 3.0)
+        grasp, pushed = (0.50, 0.05, 0.05), (0.50, 0.05, 0.04)
+        # The TCP went through the grasp point and rested 1 cm past it (vacuum on).
+        self.assertLess(min(seg_dist(grasp, tcp[i], tcp[i + 1]) for i in range(len(tcp) - 1)), 1e-3)
+        self.assertLess(min(math.dist(pushed, p) for p in tcp), 1e-3)
+        self.assertLess(max(abs(a - b) for a, b in zip(js[-1], HOME)), 1e-6)
+
+    def test_b_no_seal(self):
+        res, _, js = self.run_pick(pose("base_link", 0.50, 0.25, 0.05))
+        self.assertFalse(res.success)
+        self.assertEqual(res.cause, "no_seal", res.detail)
+        self.assertIn("edge", res.detail)
+
+    def test_c_unreachable_and_below_table_refused_without_motion(self):
+        for g, cause in ((pose("base_link", 0.88, 0.0, 0.05), "unreachable"),
+                         (pose("base_link", 0.50, 0.0, -0.02), "below_table")):
+            res, _, js = self.run_pick(g)
+            self.assertFalse(res.success)
+            self.assertEqual(res.cause, cause, res.detail)
+            self.assertGreater(len(js), 0)
+            for q in js:
+                self.assertLess(max(abs(a - b) for a, b in zip(q, js[0])), 1e-12)
+
+    def test_d_bad_input_keeps_node_alive(self):
+        with self.lock:
+            n0 = len(type(self).results)
+        bad = pose("base_link", 0.5, 0.0, 0.05, q=(0.0, 0.0, 0.0, 0.0))
+        self.grasp_pub.publish(bad)
+        nan = pose("base_link", float("nan"), 0.0, 0.05)
+        self.grasp_pub.publish(nan)
+        time.sleep(1.0)
+        with self.lock:
+            self.assertEqual(len(type(self).results), n0)  # no output for bad input
+        res, _, _ = self.run_pick(pose("no_such_frame", 0.5, 0.0, 0.05))
+        self.assertEqual(res.cause, "invalid_input")
+        # Still serving: a good pick through the topic interface publishes a result.
+        self.grasp_pub.publish(pose("base_link", 0.45, 0.0, 0.06))
+        deadline = time.time() + 20.0
+        while time.time() < deadline:
+            with self.lock:
+                if len(type(self).results) > n0:
+                    break
+            time.sleep(0.05)
+        with self.lock:
+            self.assertGreater(len(type(self).results), n0)
+            self.assertTrue(type(self).results[-1].success, type(self).results[-1].detail)
+
+    def test_e_seal_lost_in_transport_stops_the_arm(self):
+        res, tcp, js = self.run_pick(pose("base_link", 0.50, -0.20, 0.05))
+        self.assertFalse(res.success)
+        self.assertEqual(res.cause, "seal_lost", res.detail)
+        time.sleep(0.5)
+        with self.lock:
+            later = list(type(self).js)[-10:]
+        for q in later:  # stopped and staying there, not at home
+            self.assertLess(max(abs(a - b) for a, b in zip(q, later[0])), 1e-12)
+        self.assertGreater(max(abs(a - b) for a, b in zip(later[-1], HOME)), 0.05)
+        self.assertGreater(tcp[-1][2], 0.06)  # lifted off the table before stopping
+
+
+if __name__ == "__main__":
+    rostest.rosrun("ur5_suction_control", "test_controller_sim", ControllerSimTest)

@@ -1,0 +1,174 @@
+// The pick state machine on the sim backend with a deterministic fake oracle: the
+// success path and every named failure.
+#include <gtest/gtest.h>
+#include "test_common.h"
+#include "ur5_suction_control/sim_backend.h"
+
+using namespace ur5sc;
+using namespace ur5sc_test;
+
+namespace {
+struct Rig {
+  ControllerConfig cfg = config();
+  std::shared_ptr<RobotModel> m = model();
+  PickSequencer seq{m, cfg};
+  OracleAnswer answer;
+  int oracle_calls = 0;
+  VacuumContext last_ctx;
+  std::vector<SimState> states;
+  JointVector q_at_vacuum_on = JointVector::Zero();
+  bool saw_vacuum = false;
+  SimBackend sim;
+  Rig()
+      : sim(SimConfig(), config().pick.home_joints,
+            [this](const VacuumContext& c) {
+              ++oracle_calls;
+              last_ctx = c;
+              return answer;
+            },
+            [this](const SimState& s) {
+              if (s.vacuum_on && !saw_vacuum) {
+                saw_vacuum = true;
+                q_at_vacuum_on = s.q;
+              }
+              states.push_back(s);
+            }) {
+    answer.ok = true;
+    answer.sealed = true;
+    answer.success = true;
+    answer.vacuum_pressure = 52000.0;
+    answer.seal_lost_after = -1.0;
+  }
+  PickOutcome pick(const Pose& g) { return seq.run({g}, sim); }
+};
+}  // namespace
+
+TEST(Pick, SuccessPathEndsHomeWithCupAtTheGraspPoint) {
+  Rig r;
+  const Pose g = down(0.5, 0.05, 0.05);
+  const PickOutcome o = r.pick(g);
+  ASSERT_TRUE(o.success) << o.cause << ": " << o.detail;
+  EXPECT_EQ(o.cause, "");
+  EXPECT_EQ(o.attempts, 1);
+  EXPECT_EQ(r.oracle_calls, 1);
+  EXPECT_LT((r.last_ctx.cup_center - Eigen::Vector3d(0.5, 0.05, 0.05)).norm(), 1e-9);
+  EXPECT_LT((r.last_ctx.approach - Eigen::Vector3d(0, 0, -1)).norm(), 1e-9);
+  EXPECT_NEAR(r.last_ctx.push_depth, 0.01, 1e-12);
+  EXPECT_GT(r.last_ctx.transport_time, 0.5);
+  // When the vacuum switched on, the TCP was 1 cm past the grasp point along the normal.
+  const Eigen::Vector3d tcp = r.m->fk(r.q_at_vacuum_on).translation();
+  EXPECT_LT((tcp - Eigen::Vector3d(0.5, 0.05, 0.04)).norm(), 1e-6);
+  EXPECT_LT((r.sim.jointPositions() - r.cfg.pick.home_joints).norm(), 1e-9);
+  EXPECT_FALSE(r.sim.vacuumOn());
+  EXPECT_GT(o.cycle_time, 3.0);
+  EXPECT_LT(o.cycle_time, 30.0);
+  // The whole executed motion stayed collision-free and in the envelope.
+  CollisionChecker cc(r.m, r.cfg.collision);
+  for (size_t i = 0; i < r.states.size(); i += 5) ASSERT_TRUE(cc.check(r.states[i].q).ok);
+}
+
+TEST(Pick, TiltedBagIsApproachedAlongItsNormal) {
+  Rig r;
+  // 20 deg platform tilt about base y: tool z = -(surface normal).
+  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())) *
+                               Eigen::Quaterniond(Eigen::AngleAxisd(20 * M_PI / 180, Eigen::Vector3d::UnitY()));
+  const Pose g = makePose(Eigen::Vector3d(0.55, -0.1, 0.08), q);
+  const PickOutcome o = r.pick(g);
+  ASSERT_TRUE(o.success) << o.cause << ": " << o.detail;
+  EXPECT_LT((r.last_ctx.approach - g.linear().col(2)).norm(), 1e-9);
+}
+
+TEST(Pick, NoSealRetreatsAndReportsNoSeal) {
+  Rig r;
+  r.answer.sealed = false;
+  r.answer.success = false;
+  r.answer.vacuum_pressure = 0.0;
+  r.answer.cause = "edge";
+  const PickOutcome o = r.pick(down(0.5, 0.0, 0.05));
+  EXPECT_FALSE(o.success);
+  EXPECT_EQ(o.cause, "no_seal");
+  EXPECT_EQ(o.failed_step, "seal");
+  EXPECT_NE(o.detail.find("cause=edge"), std::string::npos) << o.detail;  // oracle's reason kept
+  EXPECT_FALSE(r.sim.vacuumOn());
+  const Eigen::Vector3d tcp = r.m->fk(r.sim.jointPositions()).translation();
+  EXPECT_LT((tcp - Eigen::Vector3d(0.5, 0.0, 0.15)).norm(), 1e-6);  // back at pre-grasp
+}
+
+TEST(Pick, WeakSealIsATimeout) {
+  Rig r;
+  r.answer.vacuum_pressure = 20000.0;  // between no_seal (5 kPa) and the threshold (30 kPa)
+  const PickOutcome o = r.pick(down(0.5, 0.0, 0.05));
+  EXPECT_EQ(o.cause, "timeout");
+  EXPECT_EQ(o.failed_step, "seal");
+}
+
+TEST(Pick, SealLostInTransportStopsTheArm) {
+  Rig r;
+  r.answer.success = false;
+  r.answer.cause = "melting";
+  r.answer.seal_lost_after = 0.6;
+  const PickOutcome o = r.pick(down(0.5, 0.0, 0.05));
+  EXPECT_FALSE(o.success);
+  EXPECT_EQ(o.cause, "seal_lost");
+  EXPECT_TRUE(o.failed_step == "lift" || o.failed_step == "place") << o.failed_step;
+  // Stopped: neither at the place pose nor home, and above the grasp.
+  const Eigen::Vector3d tcp = r.m->fk(r.sim.jointPositions()).translation();
+  EXPECT_GT((tcp - r.cfg.pick.place_position).norm(), 0.05);
+  EXPECT_GT((r.sim.jointPositions() - r.cfg.pick.home_joints).norm(), 0.05);
+  EXPECT_GT(tcp.z(), 0.05);
+  EXPECT_FALSE(r.sim.vacuumOn());
+}
+
+TEST(Pick, RefusalsWithoutMotion) {
+  struct Case { Pose g; std::string cause; };
+  Pose nan = down(0.5, 0, 0.05);
+  nan.translation().y() = std::nan("");
+  const std::vector<Case> cases = {
+      {down(0.88, 0.0, 0.05), "unreachable"},
+      {down(0.5, 0.0, -0.02), "below_table"},
+      {down(0.5, 0.95, 0.30), "outside_workspace"},
+      {down(0.0, 0.109, 0.30), "singular"},   // wrist point on the joint-1 axis (shoulder)
+      {down(0.50, 0.40, 0.30), "collision"},  // cup body against the camera post
+      {nan, "invalid_input"},
+  };
+  for (const auto& c : cases) {
+    Rig r;
+    const JointVector q0 = r.sim.jointPositions();
+    const PickOutcome o = r.pick(c.g);
+    EXPECT_FALSE(o.success);
+    EXPECT_EQ(o.cause, c.cause) << o.detail;
+    EXPECT_FALSE(o.moved);
+    EXPECT_TRUE(r.states.empty());
+    EXPECT_EQ(r.oracle_calls, 0);
+    EXPECT_LT((r.sim.jointPositions() - q0).norm(), 1e-15);
+  }
+}
+
+TEST(Pick, FallbackPoseIsUsedWhenTheFirstCannotBePlanned) {
+  Rig r;
+  const PickOutcome o = r.seq.run({down(0.88, 0.0, 0.05), down(0.5, 0.0, 0.05)}, r.sim);
+  ASSERT_TRUE(o.success) << o.detail;
+  EXPECT_EQ(o.attempts, 2);
+  EXPECT_EQ(o.grasp_index, 1);
+}
+
+TEST(Pick, OracleUnavailableIsABackendError) {
+  Rig r;
+  r.answer.ok = false;
+  r.answer.error = "no service";
+  const PickOutcome o = r.pick(down(0.5, 0.0, 0.05));
+  EXPECT_EQ(o.cause, "backend_error");
+  EXPECT_EQ(o.failed_step, "vacuum_on");
+}
+
+TEST(Config, BadValueIsRefusedNamingTheKey) {
+  ControllerConfig c = config();
+  c.pick.seal_timeout = -1;
+  try {
+    validateConfig(c);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("pick.seal_timeout"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(loadControllerConfig("/nonexistent.yaml"), std::runtime_error);
+}
