@@ -48,7 +48,7 @@ class BadInputThenGood(unittest.TestCase):
         self.lock = threading.Lock()
         rospy.Subscriber("grasp/grasp_pose", PoseStamped, lambda m: self._add(self.poses, m))
         rospy.Subscriber("grasp_no_tf/grasp_pose", PoseStamped, lambda m: self._add(self.no_tf_poses, m))
-        rospy.Subscriber("/rosout_agg", Log, self._on_log)
+        rospy.Subscriber("/rosout", Log, self._on_log)
         self.pub = rospy.Publisher("camera/depth/color/points", PointCloud2, queue_size=5)
         deadline = time.time() + 30.0
         while self.pub.get_num_connections() < 1 and time.time() < deadline:
@@ -97,9 +97,9 @@ class BadInputThenGood(unittest.TestCase):
         with self.lock:
             self.assertGreaterEqual(len(self.poses), 1, f"no pose after a good cloud; errors: {self.errors}")
             p = self.poses[-1].pose.position
-        # The box top centre (0, 0, 0.75) in camera frame is (0.5, 0.2, 0.85) + (0, 0, 0.75)
-        # in base_link (identity rotation); the grasp lies on the top face.
-        self.assertAlmostEqual(p.z, 0.85 + 0.75, delta=0.003)
+        # The camera TF is a half turn about x at (0.5, 0.2, 0.85): camera (x, y, z) is
+        # base (0.5 + x, 0.2 - y, 0.85 - z). The grasp lies on the box top (z_cam 0.75).
+        self.assertAlmostEqual(p.z, 0.85 - 0.75, delta=0.003)
         self.assertLess(abs(p.x - 0.5), 0.10)
         self.assertLess(abs(p.y - 0.2), 0.06)
         with self.lock:

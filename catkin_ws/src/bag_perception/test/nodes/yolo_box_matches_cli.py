@@ -28,7 +28,7 @@ class YoloBoxMatchesCli(unittest.TestCase):
         self.pub = rospy.Publisher("bag_detector/bounding_boxes", BoundingBoxes, queue_size=5)
         rospy.Subscriber("camera/depth/color/points", PointCloud2, self._on_cloud, queue_size=1, buff_size=2**24)
         rospy.Subscriber("grasp_yolo/grasp_pose", PoseStamped, self._on_pose)
-        rospy.Subscriber("/rosout_agg", Log, self._on_log)
+        rospy.Subscriber("/rosout", Log, self._on_log)
 
     def _on_cloud(self, cloud):
         msg = BoundingBoxes(header=cloud.header, image_header=cloud.header)
