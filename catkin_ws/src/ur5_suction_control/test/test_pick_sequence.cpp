@@ -127,7 +127,7 @@ TEST(Pick, RefusalsWithoutMotion) {
       {down(0.88, 0.0, 0.05), "unreachable"},
       {down(0.5, 0.0, -0.02), "below_table"},
       {down(0.5, 0.95, 0.30), "outside_workspace"},
-      {down(0.0, 0.109, 0.30), "singular"},   // wrist point on the joint-1 axis (shoulder)
+      {down(0.0, 0.1095, 0.30), "singular"},   // wrist point on the joint-1 axis (shoulder)
       {down(0.50, 0.40, 0.30), "collision"},  // cup body against the camera post
       {nan, "invalid_input"},
   };

@@ -31,16 +31,16 @@ TEST(Collision, HomeIsFreeTableAndBoxesAreHit) {
   s = cc.check(r.q);
   EXPECT_EQ(s.cause, "collision");
   EXPECT_NE(s.detail.find("camera_post"), std::string::npos) << s.detail;
-  // A path that is free at both ends but crosses the post in between is refused.
-  const IkResult a = ik.solve(down(0.50, 0.30, 0.30), cfg.pick.home_joints);
-  const IkResult b = ik.solve(down(0.50, 0.60, 0.30), a.q);
-  ASSERT_TRUE(a.ok && b.ok);
-  EXPECT_TRUE(cc.check(a.q).ok);
-  EXPECT_TRUE(cc.check(b.q).ok);
-  std::vector<JointVector> path;
-  double len;
-  ASSERT_TRUE(planLine(ik, a.q, down(0.50, 0.60, 0.30), 0.004, 0.2, nullptr, path, len).ok);
-  s = cc.checkPath(path);
+  // A path that is free at both ends but crosses the post in between is refused: pan
+  // the arm about joint 1 from 20 deg to 65 deg at the post's radius (post at 42 deg).
+  const double rad = std::hypot(0.50, 0.45);
+  const IkResult a = ik.solve(down(rad * std::cos(0.35), rad * std::sin(0.35), 0.30), cfg.pick.home_joints);
+  ASSERT_TRUE(a.ok);
+  JointVector qb = a.q;
+  qb[0] += 45.0 * M_PI / 180.0;
+  EXPECT_TRUE(cc.check(a.q).ok) << cc.check(a.q).detail;
+  EXPECT_TRUE(cc.check(qb).ok) << cc.check(qb).detail;
+  s = cc.checkPath({a.q, qb});
   EXPECT_EQ(s.cause, "collision");
   EXPECT_NE(s.detail.find("camera_post"), std::string::npos) << s.detail;
 }
