@@ -7,6 +7,8 @@ import unittest
 
 import rospy
 import rostest
+import tf2_ros
+from geometry_msgs.msg import TransformStamped
 from bag_msgs.msg import PickResult
 from bag_msgs.srv import Pick, PickRequest
 from geometry_msgs.msg import PoseStamped
@@ -35,6 +37,14 @@ class ControllerSimTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_controller_sim")
+        # table_frame = base_link shifted +0.1 m in x (Debian has no static_transform_publisher binary).
+        cls.static_tf = tf2_ros.StaticTransformBroadcaster()
+        t = TransformStamped()
+        t.header.stamp = rospy.Time.now()
+        t.header.frame_id, t.child_frame_id = "base_link", "table_frame"
+        t.transform.translation.x = 0.1
+        t.transform.rotation.w = 1.0
+        cls.static_tf.sendTransform(t)
         cls.lock = threading.Lock()
         cls.tcp, cls.js, cls.results = [], [], []
         rospy.Subscriber("tcp_pose", PoseStamped, cls.on_tcp, queue_size=1000)
@@ -72,7 +82,7 @@ class ControllerSimTest(unittest.TestCase):
             return res, list(type(self).tcp), list(type(self).js)
 
     def test_a_success_in_another_frame(self):
-        # table_frame = base_link shifted by +0.1 m in x (static TF in the .test file).
+        # table_frame = base_link shifted by +0.1 m in x (static TF sent in setUpClass).
         res, tcp, js = self.run_pick(pose("table_frame", 0.40, 0.05, 0.05))
         self.assertTrue(res.success, res.cause + ": " + res.detail)
         self.assertEqual(res.cause, "")
