@@ -103,8 +103,8 @@ def _noise_tex(seed, n=256):
 
 def _sample_tex(tex, s, t, cell):
     n = tex.shape[0]
-    i = np.floor(s / cell).astype(np.int64) % n
-    j = np.floor(t / cell).astype(np.int64) % n
+    i = (s * np.float32(1.0 / cell) + np.float32(1 << 20)).astype(np.int32) & (n - 1)
+    j = (t * np.float32(1.0 / cell) + np.float32(1 << 20)).astype(np.int32) & (n - 1)
     return tex[j, i]
 
 
@@ -231,14 +231,12 @@ def _surface_colour(scene, loc, prim, uv, hit, pts_w, view_w, rng):
         c8 = c4 * c4
         c16 = c8 * c8
         spec[g] = gl[g] * c16 * c16 * c8 * c4  # c^44
-    tint = np.asarray(loc["tint"], np.float32)
-    amb = alb * loc["ambient"] * tint
-    direct = alb * (loc["light"] * diff)[:, None] * tint + (loc["light"] * spec)[:, None]
-    return amb, direct, n, obj, part
+    return alb, diff, spec, n, obj, part
 
 
 def _shade(scene, loc, prim, uv, pts_w, view_w, shadows):
-    amb, direct, n, obj, part = _surface_colour(scene, loc, prim, uv, None, pts_w, view_w, None)
+    alb, diff, spec, n, obj, part = _surface_colour(scene, loc, prim, uv, None, pts_w, view_w, None)
+    light = np.float32(loc["light"])
     if shadows and len(prim):
         import open3d as o3d
         L = np.asarray(loc["light_dir"], float)
@@ -252,27 +250,34 @@ def _shade(scene, loc, prim, uv, pts_w, view_w, shadows):
         rays[:, 3:] = L
         occ = np.isfinite(scene.raycaster().cast_rays(o3d.core.Tensor(rays))["t_hit"].numpy())
         occ = np.repeat(occ, stride)[:len(prim)]
-        direct *= np.where(occ, np.float32(0.15), np.float32(1.0))[:, None]
-    return amb + direct, n, obj, part
+        light = np.where(occ, light * np.float32(0.15), light)
+    tint = np.asarray(loc["tint"], np.float32)
+    col = alb * tint * (np.float32(loc["ambient"]) + light * diff)[:, None]
+    col += (light * spec)[:, None]
+    return col, n, obj, part
 
 
-def render(scene, cam, seed=0, noise=True, physics=None, shadows=True, depth=True):
-    """Renders one D435 frame of `scene` (see Frame). Same seed -> same frame.
-    noise=False: ideal depth and colour; depth=False: skip the depth model (colour only,
-    depth/points are then the ideal values)."""
-    phys = (physics or load_physics())["d435"]
-    rng = np.random.default_rng([int(seed), 2718])
+def _clean_frame(scene, cam, shadows):
+    """Noise-free ray-cast of `scene` through `cam` (colour, depth, labels, normals).
+    Cached in the scene per camera pose/intrinsics: the scene is static, so every
+    later frame only draws new sensor noise."""
+    key = ("clean", cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy, cam.T_base_opt.tobytes(), bool(shadows))
+    if key in scene.cache:
+        return scene.cache[key]
+    for k in [k for k in scene.cache if isinstance(k, tuple) and k[0] == "clean"][:-3]:
+        del scene.cache[k]  # keep the last few camera poses only
     H, W = cam.height, cam.width
     R, o = cam.T_base_opt[:3, :3], cam.T_base_opt[:3, 3]
+    R32 = R.astype(np.float32)
     dirs_c = cam.ray_dirs().reshape(-1, 3).astype(np.float32)
-    dirs_w = dirs_c @ R.T.astype(np.float32)
+    dirs_w = dirs_c @ R32.T
     t, prim, uv, hit = _cast(scene, o, dirs_w)
     N = H * W
     loc = scene.location
     view = dirs_w / np.sqrt(np.einsum("ij,ij->i", dirs_w, dirs_w))[:, None]
     pts_w = o.astype(np.float32) + dirs_w * np.where(hit, t, 0)[:, None]
-    col = np.zeros((N, 3), np.float32)
-    col[:] = np.asarray(loc["table"]) * 0.2
+    col = np.empty((N, 3), np.float32)
+    col[:] = np.asarray(loc["table"], np.float32) * 0.2
     hi = np.nonzero(hit)[0]
     c, n_w, obj_h, part_h = _shade(scene, loc, prim[hi], uv[hi], pts_w[hi], view[hi], shadows)
     oa = _obj_arrays(scene)
@@ -282,35 +287,64 @@ def render(scene, cam, seed=0, noise=True, physics=None, shadows=True, depth=Tru
     part = np.zeros(N, np.uint8)
     part[hi] = part_h
     normal_w = np.full((N, 3), np.nan, np.float32)
-    normal_w[hi] = oa["face_normal"][prim[hi]]
-    fl = np.einsum("ij,ij->i", normal_w[hi], view[hi]) > 0
-    normal_w[hi[fl]] *= -1
-    z_true = np.where(hit, t, np.nan)
-    z = z_true.copy()
-    # transparent first hits: see what is behind (opaque scene)
+    nf = oa["face_normal"][prim[hi]]
+    nf[np.einsum("ij,ij->i", nf, view[hi]) > 0] *= -1
+    normal_w[hi] = nf
+    z_true = np.where(hit, t, np.nan).astype(np.float32)
     transp = np.zeros(N, np.float32)
     transp[hi] = oa["transp"][obj_h]
+    gloss = np.zeros(N, np.float32)
+    gloss[hi] = oa["gloss"][obj_h]
     ti = np.nonzero(transp > 0)[0]
+    t2 = hit2 = None
     if len(ti):
         t2, prim2, uv2, hit2 = _cast(scene, o, dirs_w[ti], opaque=True)
-        c2 = np.zeros((len(ti), 3))
+        c2 = np.zeros((len(ti), 3), np.float32)
         c2[:] = np.asarray(loc["table"]) * 0.2
         h2 = np.nonzero(hit2)[0]
         if len(h2):
-            pw2 = o + dirs_w[ti[h2]] * t2[h2, None]
+            pw2 = o.astype(np.float32) + dirs_w[ti[h2]] * t2[h2, None]
             c2[h2], _, _, _ = _shade(scene, loc, prim2[h2], uv2[h2], pw2, view[ti[h2]], False)
         a = transp[ti][:, None]
-        col[ti] = (1 - a) * col[ti] + a * c2 * np.asarray(oa["albedo"][obj[ti]]) * 1.1
-        if noise and depth:
-            u = rng.uniform(size=len(ti))
-            drop = u < phys["transparent_dropout"]
-            through = (~drop) & (u < phys["transparent_dropout"] + phys["transparent_passthrough"])
-            zt = z[ti]
-            zt[drop] = np.nan
-            zt[through] = np.where(hit2[through], t2[through], np.nan)
-            z[ti] = zt
+        col[ti] = (1 - a) * col[ti] + a * c2 * oa["albedo"][obj[ti]] * 1.1
+    cosi = np.abs(np.einsum("ij,ij->i", np.nan_to_num(normal_w), view))
+    bag_id = np.full(N, -1, np.int16)
+    bag_id[hi] = oa["bag"][obj_h]
+    bag_id = bag_id.reshape(H, W)
+    part = part.reshape(H, W)
+    out = dict(col=col, z_true=z_true, obj=obj.reshape(H, W), part=part, bag_id=bag_id,
+               normal_c=(normal_w @ R32).reshape(H, W, 3), cosi=cosi, transp=transp, gloss=gloss, ti=ti, t2=t2,
+               hit2=hit2, dirs_c=dirs_c, boxes=boxes_from_labels(scene, bag_id, part))
+    for v in out.values():
+        if isinstance(v, np.ndarray):
+            v.flags.writeable = False
+    scene.cache[key] = out
+    return out
+
+
+def render(scene, cam, seed=0, noise=True, physics=None, shadows=True, depth=True):
+    """Renders one D435 frame of `scene` (see Frame). Same seed -> same frame.
+    noise=False: ideal depth and colour; depth=False: skip the depth model (colour only,
+    depth/points are then the ideal values)."""
+    phys = (physics or load_physics())["d435"]
+    rng = np.random.default_rng([int(seed), 2718])
+    H, W = cam.height, cam.width
+    N = H * W
+    cl = _clean_frame(scene, cam, shadows)
+    col = cl["col"].copy() if noise else cl["col"]
+    z = cl["z_true"].copy()
+    ti, t2, hit2 = cl["ti"], cl["t2"], cl["hit2"]
+    dirs_c = cl["dirs_c"]
+    if len(ti) and noise and depth:
+        u = rng.random(len(ti))
+        drop = u < phys["transparent_dropout"]
+        through = (~drop) & (u < phys["transparent_dropout"] + phys["transparent_passthrough"])
+        zt = z[ti]
+        zt[drop] = np.nan
+        zt[through] = np.where(hit2[through], t2[through], np.nan)
+        z[ti] = zt
     if noise and depth:
-        cosi = np.abs(np.einsum("ij,ij->i", np.nan_to_num(normal_w), view))
+        cosi = cl["cosi"]
         a0, a1 = phys["slope_dropout_start_deg"], phys["slope_dropout_full_deg"]
         u = rng.random(N, dtype=np.float32)
         drop = np.zeros(N, bool)
@@ -318,8 +352,7 @@ def render(scene, cam, seed=0, noise=True, physics=None, shadows=True, depth=Tru
         if len(st):
             inc = np.degrees(np.arccos(np.clip(cosi[st], 0, 1)))
             drop[st] = u[st] < np.clip((inc - a0) / (a1 - a0), 0, 1) ** 1.5
-        gl = np.zeros(N, np.float32)
-        gl[hi] = oa["gloss"][obj_h]
+        gl = cl["gloss"]
         gi = np.nonzero(gl > 0)[0]
         if len(gi):
             # specular saturation: blobs where a glossy surface faces the emitter, plus
@@ -340,17 +373,12 @@ def render(scene, cam, seed=0, noise=True, physics=None, shadows=True, depth=Tru
         z[(z < cam.min_depth) | (z > cam.max_depth)] = np.nan
     if noise:
         col += phys["color_noise"] * _colour_noise(rng, N)
-    rgb = _GAMMA_LUT[(np.clip(np.nan_to_num(col), 0, 1) * 4095).astype(np.int32)].reshape(H, W, 3)
-    depth = z.astype(np.float32).reshape(H, W)
-    points = (dirs_c * z[:, None]).astype(np.float32).reshape(H, W, 3)
-    bag_id = np.full(N, -1, np.int16)
-    bag_id[hi] = oa["bag"][obj_h]
-    normal_c = (normal_w @ R).astype(np.float32).reshape(H, W, 3)
-    bag_id = bag_id.reshape(H, W)
-    part = part.reshape(H, W)
-    boxes = boxes_from_labels(scene, bag_id, part)
-    return Frame(rgb=rgb, depth=depth, depth_true=z_true.astype(np.float32).reshape(H, W), points=points,
-                 bag_id=bag_id, part=part, normal=normal_c, obj_id=obj.reshape(H, W), boxes=boxes, camera=cam)
+    rgb = _GAMMA_LUT[np.clip(col * 4095, 0, 4095).astype(np.int32)].reshape(H, W, 3)
+    depth = z.reshape(H, W)
+    points = (dirs_c * z[:, None]).reshape(H, W, 3)
+    return Frame(rgb=rgb, depth=depth, depth_true=cl["z_true"].reshape(H, W), points=points,
+                 bag_id=cl["bag_id"], part=cl["part"], normal=cl["normal_c"], obj_id=cl["obj"],
+                 boxes=[dict(b) for b in cl["boxes"]], camera=cam)
 
 
 def boxes_from_labels(scene, bag_id, part):
