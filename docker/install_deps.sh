@@ -19,6 +19,7 @@ APT_PACKAGES=(
   libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libtrajectory-msgs-dev
   python3-std-msgs python3-geometry-msgs python3-sensor-msgs
   libeigen3-dev nlohmann-json3-dev
+  libyaml-cpp-dev
   python3-rosbag librosbag-dev python3-rostest librostest-dev ros-message-generation ros-message-runtime
   python3-genmsg python3-genpy python3-gencpp
   python3-cv-bridge python3-opencv python3-numpy python3-yaml python3-venv python3-pytest
