@@ -23,20 +23,22 @@ setup: deps build
 deps:
 	./docker/install_deps.sh
 
+# catkin_make re-runs CMake whenever its arguments change, so every call passes the same.
+CATKIN_MAKE = catkin_make --build $(CATKIN_BUILD) -DCATKIN_DEVEL_PREFIX=$(CATKIN_DEVEL) \
+  -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+  -DCATKIN_WHITELIST_PACKAGES="$(PKGS)" -DCATKIN_ENABLE_TESTING=ON
+
 build: deps
-	cd $(WS) && catkin_make -j$(JOBS) --build $(CATKIN_BUILD) \
-	  -DCATKIN_DEVEL_PREFIX=$(CATKIN_DEVEL) \
-	  -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
-	  -DCATKIN_WHITELIST_PACKAGES="$(PKGS)" -DCATKIN_ENABLE_TESTING=ON
+	cd $(WS) && $(CATKIN_MAKE) -j$(JOBS)
 
 test-build: build
-	cd $(WS) && catkin_make -j$(JOBS) --build $(CATKIN_BUILD) tests
+	cd $(WS) && $(CATKIN_MAKE) -j$(JOBS) tests
 
 # gtests and rostests through catkin; then python cores with pytest; fails if any
 # test fails or if no test ran at all.
 test-cpp: test-build
 	rm -rf $(CATKIN_BUILD)/test_results
-	$(ENV) bash -c 'cd $(WS) && catkin_make -j1 --build $(CATKIN_BUILD) run_tests' | tail -n 40
+	$(ENV) bash -c 'cd $(WS) && $(CATKIN_MAKE) -j1 run_tests' | tail -n 40
 	$(ENV) python3 $(REPO)/scripts/check_test_results.py $(CATKIN_BUILD)/test_results
 
 # Python unit tests live in <pkg>/test/unit/test_*.py and tests/unit/test_*.py
