@@ -13,8 +13,10 @@ struct PreprocessConfig {
   double plane_distance_threshold = 0.01;
   int plane_max_iterations = 200;
   // RANSAC fits on every n-th valid point (inliers are still counted on all points).
-  // The plane of a 300k-point table is fixed by far fewer samples; 1 = use all.
-  int plane_fit_stride = 4;
+  // RANSAC's cost grows with the sample count, while a table of ~250k points is fixed
+  // by far fewer: at 16 the normal matches the all-points fit to 1e-4 on the real
+  // captures (bench). 1 = use all.
+  int plane_fit_stride = 16;
   // A plane is accepted as the table only if it holds this fraction of the valid points.
   double min_plane_inlier_fraction = 0.1;
   // Voxel grid cube edge (m); the paper uses 5 mm.

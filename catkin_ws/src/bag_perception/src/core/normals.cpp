@@ -22,7 +22,7 @@ std::string validate(const NormalConfig& c) {
 SurfaceFeatures computeSurfaceFeatures(const Cloud::ConstPtr& cloud, const NormalConfig& config) {
   SurfaceFeatures features;
   features.points = cloud;
-  features.tree.reset(new pcl::search::KdTree<Point>);
+  features.tree.reset(new pcl::search::KdTree<Point>(false));
   features.tree->setInputCloud(cloud);
 
   pcl::NormalEstimation<Point, pcl::Normal> estimator;

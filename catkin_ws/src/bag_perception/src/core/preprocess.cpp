@@ -140,7 +140,7 @@ Cloud::Ptr largestCluster(const Cloud::ConstPtr& cloud, const PreprocessConfig& 
                           int* cluster_count) {
   std::vector<pcl::PointIndices> clusters;
   if (!cloud->empty()) {
-    pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
+    pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>(false));
     tree->setInputCloud(cloud);
     pcl::EuclideanClusterExtraction<Point> extraction;
     extraction.setClusterTolerance(config.cluster_tolerance);

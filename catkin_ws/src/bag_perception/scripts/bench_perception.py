@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""make bench, perception part: per-stage median latency of the C++ core and of the same
+pipeline in Open3D, on the real captures at 640x480 and resampled to 848x480 and
+1280x720, both pinned to one core in the same run. Writes results/bench/perception.{json,md}.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+GOAL_MS, GOAL_RATIO = 20.0, 2.0
+
+
+def one_core(cmd):
+    env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1", MKL_NUM_THREADS="1")
+    return subprocess.run(["taskset", "-c", "0"] + cmd, check=True, capture_output=True, text=True, env=env).stdout
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--data", default=os.environ.get("BAGPICK_REAL_DATA", str(HERE.parents[3] / "../shared/data/real")))
+    parser.add_argument("--out", default=str(HERE.parents[3] / "results" / "bench"))
+    parser.add_argument("--repeat", type=int, default=15)
+    parser.add_argument("--bench-bin", required=True, help="path to pipeline_bench")
+    args = parser.parse_args()
+    out = Path(args.out)
+    clouds_dir = out / "clouds"
+    clouds_dir.mkdir(parents=True, exist_ok=True)
+    captures = sorted(str(p) for p in Path(args.data).glob("*.pcd"))
+    if not captures:
+        sys.exit(f"bench_perception: no .pcd captures in {args.data}")
+
+    cpp = json.loads(one_core([args.bench_bin, "--repeat", str(args.repeat), "--out-dir", str(clouds_dir)] + captures))
+    pcds = sorted({row["pcd"] for row in cpp})
+    o3d = json.loads(one_core([sys.executable, str(HERE / "bench_open3d_pipeline.py"), "--repeat", str(args.repeat)] + pcds))
+    o3d_by_key = {(r["pcd"], r["strategy"]): r for r in o3d}
+
+    lines = ["# Perception benchmark (one core, medians of %d runs)" % args.repeat, "",
+             "Preprocessing + normals + scoring per frame, C++ core vs the same pipeline in Open3D/numpy.",
+             "Clouds: the real 640x480 captures, and the same captures nearest-pixel resampled.", "",
+             "| cloud | resolution | strategy | C++ ms | Open3D ms | ratio | C++ stages (ms) |",
+             "|---|---|---|---:|---:|---:|---|"]
+    rows = []
+    for r in cpp:
+        other = o3d_by_key[(r["pcd"], r["strategy"])]
+        ratio = other["total_median_ms"] / r["total_median_ms"]
+        stages = ", ".join(f"{k} {v:.1f}" for k, v in r["stage_median_ms"].items())
+        lines.append(f"| {r['cloud']} | {r['resolution']} | {r['strategy']} | {r['total_median_ms']:.1f} | "
+                     f"{other['total_median_ms']:.1f} | {ratio:.1f}x | {stages} |")
+        rows.append({**r, "open3d": other, "ratio": ratio})
+    at_848 = [r for r in rows if r["resolution"] == "848x480"]
+    worst_ms = max(r["total_median_ms"] for r in at_848)
+    worst_ratio = min(r["ratio"] for r in rows)
+    lines += ["", f"Goal at 848x480: < {GOAL_MS:.0f} ms median -> worst {worst_ms:.1f} ms "
+                  f"({'met' if worst_ms < GOAL_MS else 'NOT met'}); >= {GOAL_RATIO:.0f}x Open3D -> worst ratio "
+                  f"{worst_ratio:.1f}x ({'met' if worst_ratio >= GOAL_RATIO else 'NOT met'})."]
+    (out / "perception.json").write_text(json.dumps(rows, indent=2))
+    (out / "perception.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
