@@ -45,8 +45,8 @@ class DetectorNodeTest(unittest.TestCase):
         assert cls.pub.get_num_connections() > 0, "detector node never subscribed to /camera/color/image_raw"
 
     def load(self, stem):
-        img = cv2.imread(os.path.join(self.data_dir, stem + ".png"), cv2.IMREAD_COLOR)
-        self.assertIsNotNone(img, "fixture %s.png missing" % stem)
+        img = cv2.imread(os.path.join(self.data_dir, stem + ".jpg"), cv2.IMREAD_COLOR)
+        self.assertIsNotNone(img, "fixture %s.jpg missing" % stem)
         return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
 
     def ask(self, msg, timeout=15.0):

@@ -1,0 +1,14 @@
+<annotation>
+	<folder>images</folder>
+	<filename>no_bag.jpg</filename>
+	<path>no_bag.jpg</path>
+	<source>
+		<database>Unknown</database>
+	</source>
+	<size>
+		<width>424</width>
+		<height>240</height>
+		<depth>3</depth>
+	</size>
+	<segmented>0</segmented>
+</annotation>

@@ -1,0 +1,26 @@
+<annotation>
+	<folder>images</folder>
+	<filename>one_bag.jpg</filename>
+	<path>one_bag.jpg</path>
+	<source>
+		<database>Unknown</database>
+	</source>
+	<size>
+		<width>424</width>
+		<height>240</height>
+		<depth>3</depth>
+	</size>
+	<segmented>0</segmented>
+	<object>
+		<name>bag</name>
+		<pose>Unspecified</pose>
+		<truncated>0</truncated>
+		<difficult>0</difficult>
+		<bndbox>
+			<xmin>181</xmin>
+			<ymin>118</ymin>
+			<xmax>269</xmax>
+			<ymax>197</ymax>
+		</bndbox>
+	</object>
+</annotation>
