@@ -1,6 +1,6 @@
 // grasp_cli: the bag_perception core on a PCD file, no ROS master. Prints one JSON object.
 //   grasp_cli --strategy normal_error|z_error|ascc|yolo_box [--box x1,y1,x2,y2]
-//             [--set name=value ...] [--candidates] CLOUD.pcd
+//             [--set name=value ...] [--candidates] [--save-bag BAG.pcd] CLOUD.pcd
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -26,13 +26,14 @@ struct Options {
   bool has_box = false;
   bp::PixelBox box;
   bool all_candidates = false;
+  std::string save_bag_path;
   std::vector<std::pair<std::string, double>> overrides;
 };
 
 int usage(const std::string& problem) {
   std::cerr << "grasp_cli: " << problem << "\n"
             << "usage: grasp_cli --strategy normal_error|z_error|ascc|yolo_box "
-               "[--box x1,y1,x2,y2] [--set name=value ...] [--candidates] CLOUD.pcd\n"
+               "[--box x1,y1,x2,y2] [--set name=value ...] [--candidates] [--save-bag BAG.pcd] CLOUD.pcd\n"
             << "parameters for --set:";
   for (const auto* list : {&bp::preprocessParameters(), &bp::graspParameters()}) {
     for (const auto& p : *list) std::cerr << "\n  " << p.name << ": " << p.description;
@@ -66,6 +67,8 @@ bool parseArgs(int argc, char** argv, Options* opt, std::string* problem) {
       } catch (const std::exception&) {
         return *problem = "--set " + kv + ": value is not a number", false;
       }
+    } else if (arg == "--save-bag" && has_value) {
+      opt->save_bag_path = argv[++i];
     } else if (arg == "--candidates") {
       opt->all_candidates = true;
     } else if (!arg.empty() && arg[0] != '-' && opt->pcd_path.empty()) {
@@ -103,6 +106,7 @@ nlohmann::json run(const Options& opt, const bp::PipelineConfig& config) {
     timings = pre.timings;
     timings.insert(timings.end(), grasp.timings.begin(), grasp.timings.end());
     out["table"] = bp::toJson(pre.table);
+    if (!opt.save_bag_path.empty()) pcl::io::savePCDFileBinary(opt.save_bag_path, *pre.bag_cloud);
     out["counts"] = {{"valid", pre.valid_points}, {"above_table", pre.above_table_points},
                      {"voxels", pre.voxel_points}, {"kept", pre.kept_points},
                      {"clusters", pre.clusters}, {"bag", pre.bag_cloud->size()}};

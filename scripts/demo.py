@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""make demo: the perception pipeline on the real captures with every strategy.
+
+For each capture in $BAGPICK_REAL_DATA, runs grasp_cli (the same core the nodelets run)
+with normal_error, z_error and ascc, and yolo_box with a box drawn around the chosen
+cluster's pixels (these captures show a mug and cartons, not bags, so no bag detector
+applies; the box stands in for one). Prints each grasp pose and writes results/demo/.
+"""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import open3d as o3d
+from scipy.spatial import cKDTree
+
+REPO = Path(__file__).resolve().parents[1]
+OUT = REPO / "results" / "demo"
+
+
+def grasp_cli(*args):
+    proc = subprocess.run(["rosrun", "bag_perception", "grasp_cli", *args], capture_output=True, text=True)
+    if proc.returncode not in (0, 1):
+        sys.exit(f"grasp_cli failed: {proc.stderr}")
+    return json.loads(proc.stdout)
+
+
+def cluster_box(capture, bag_pcd):
+    """Pixel box of the organized points within 5 mm of the cluster's voxel centroids."""
+    organized = np.asarray(o3d.io.read_point_cloud(str(capture), remove_nan_points=False).points)
+    bag = np.asarray(o3d.io.read_point_cloud(str(bag_pcd)).points)
+    valid = np.isfinite(organized).all(axis=1)
+    dist, _ = cKDTree(bag).query(np.where(valid[:, None], organized, 1e6), distance_upper_bound=0.005)
+    rows, cols = np.divmod(np.flatnonzero(np.isfinite(dist)), 640)
+    return f"{cols.min()},{rows.min()},{cols.max()},{rows.max()}"
+
+
+def describe(result):
+    if "error" in result:
+        return f"no grasp ({result['error']}: {result['message']})"
+    g = result["grasp"]
+    p, n, q = g["position"], g["normal"], g["quaternion_eq6"]
+    return (f"p = ({p[0]:+.3f}, {p[1]:+.3f}, {p[2]:+.3f}) m  n = ({n[0]:+.2f}, {n[1]:+.2f}, {n[2]:+.2f})  "
+            f"q_eq6 = (w {q['w']:+.3f}, x {q['x']:+.3f}, y {q['y']:+.3f}, z {q['z']:+.3f})  "
+            f"score {g['score']:.4f}  k {g['neighbours']}  {sum(result['timings_ms'].values()):.1f} ms")
+
+
+def main():
+    data = Path(os.environ.get("BAGPICK_REAL_DATA", REPO.parent / "shared" / "data" / "real"))
+    captures = sorted(data.glob("*.pcd"))
+    if not captures:
+        sys.exit(f"demo: no captures in {data} (set BAGPICK_REAL_DATA)")
+    OUT.mkdir(parents=True, exist_ok=True)
+    report, lines = {}, ["# make demo: grasp poses on the real captures (camera frame)", ""]
+    for capture in captures:
+        print(f"\n{capture.name}")
+        lines += [f"## {capture.name}", "", "| strategy | grasp |", "|---|---|"]
+        bag_pcd = OUT / f"{capture.stem}_bag.pcd"
+        report[capture.name] = {}
+        for strategy in ("normal_error", "z_error", "ascc", "yolo_box"):
+            if strategy == "yolo_box":
+                box = cluster_box(capture, bag_pcd)
+                result = grasp_cli("--strategy", strategy, "--box", box, str(capture))
+                result["box"] = box
+            else:
+                result = grasp_cli("--strategy", strategy, "--save-bag", str(bag_pcd), str(capture))
+            report[capture.name][strategy] = result
+            text = describe(result)
+            print(f"  {strategy:13s} {text}")
+            lines.append(f"| {strategy} | {text} |")
+        lines.append("")
+    (OUT / "grasps.json").write_text(json.dumps(report, indent=2))
+    (OUT / "report.md").write_text("\n".join(lines))
+    print(f"\nwrote {OUT / 'report.md'} and grasps.json")
+
+
+if __name__ == "__main__":
+    main()
