@@ -55,7 +55,7 @@ demo: build
 	$(ENV) $(PY) $(REPO)/scripts/demo.py
 
 bench: build
-	$(ENV) $(PY) $(REPO)/scripts/bench.py
+	CATKIN_DEVEL=$(CATKIN_DEVEL) $(ENV) $(PY) $(REPO)/scripts/bench.py
 
 clean:
 	rm -rf $(CATKIN_BUILD) $(CATKIN_DEVEL) results/bench results/demo

@@ -1,0 +1,43 @@
+#!/usr/bin/env python3
+"""make bench: every package's benchmark in one run, reports under results/bench/.
+
+Each entry runs in sequence on the same machine state so ratios printed by one entry
+compare like with like; medians come from the entry itself.
+"""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+DEVEL = Path(os.environ.get("CATKIN_DEVEL", REPO / "catkin_ws" / "devel"))
+OUT = REPO / "results" / "bench"
+SRC = REPO / "catkin_ws" / "src"
+
+
+def benches():
+    yield ("perception: C++ core vs Open3D, per stage",
+           [sys.executable, str(SRC / "bag_perception/scripts/bench_perception.py"),
+            "--bench-bin", str(DEVEL / "lib/bag_perception/pipeline_bench"), "--out", str(OUT)])
+    ik_bench = DEVEL / "lib/ur5_suction_control/ik_bench"
+    if ik_bench.exists():
+        yield ("ur5_suction_control: IK solve rate and time vs plain KDL",
+               [str(ik_bench), "--n", "10000", "--seed", "1", "--json", str(OUT / "ik.json")])
+    render = SRC / "bag_sim/scripts/bench_render.py"
+    if render.exists():
+        yield ("bag_sim: 848x480 noisy scene render", [sys.executable, str(render)])
+
+
+def main():
+    OUT.mkdir(parents=True, exist_ok=True)
+    failed = []
+    for title, cmd in benches():
+        print(f"\n=== {title}\n$ {' '.join(cmd)}", flush=True)
+        if subprocess.run(cmd).returncode != 0:
+            failed.append(title)
+    if failed:
+        sys.exit("bench failed: " + "; ".join(failed))
+
+
+if __name__ == "__main__":
+    main()
