@@ -13,3 +13,8 @@ install(PROGRAMS
   scripts/scene_publisher scripts/bench_render.py
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/oracle_node.test)
+endif()

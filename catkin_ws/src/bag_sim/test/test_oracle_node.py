@@ -1,0 +1,54 @@
+#!/usr/bin/env python3
+"""rostest: oracle_node learns the scene from scene_truth and answers check_grasp with the
+same result as the Python API; an unknown scene id gives a service error."""
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+
+from bag_msgs.srv import CheckGrasp, CheckGraspRequest
+from geometry_msgs.msg import Point, Vector3
+from bag_sim.oracle import check_grasp, bag_surface_point, body_center_local
+from bag_sim.ros_io import truth_msg
+from bag_sim.scene import make_scene
+from bag_msgs.msg import SceneTruth
+
+
+class OracleNodeTest(unittest.TestCase):
+    def test_service(self):
+        rospy.init_node("oracle_node_tester")
+        pub = rospy.Publisher("scene_truth", SceneTruth, queue_size=1, latch=True)
+        sc = make_scene(1, size="big")
+        pub.publish(truth_msg(sc, "big_s1", rospy.Time.now().to_sec()))
+        rospy.wait_for_service("check_grasp", 60.0)
+        srv = rospy.ServiceProxy("check_grasp", CheckGrasp)
+        p, n = bag_surface_point(sc, 0, body_center_local(sc.bags[0].mesh))
+        req = CheckGraspRequest(scene_id="big_s1", cup_center=Point(*p), approach=Vector3(*(-n)),
+                                push_depth=0.01, transport_time=5.0)
+        deadline = rospy.Time.now() + rospy.Duration(60.0)
+        resp = None
+        while resp is None and rospy.Time.now() < deadline:
+            try:
+                resp = srv(req)
+            except rospy.ServiceException:
+                rospy.sleep(0.5)  # the truth message may not have arrived yet
+        self.assertIsNotNone(resp)
+        self.assertTrue(resp.success)
+        self.assertTrue(resp.sealed)
+        self.assertEqual(resp.cause, "")
+        self.assertAlmostEqual(resp.vacuum_pressure, 52000.0)
+        # on the port: the same answer as the Python API
+        pp, pn = bag_surface_point(sc, 0, sc.bags[0].mesh.port_tips[0, :2])
+        req.cup_center, req.approach = Point(*pp), Vector3(*(-pn))
+        r = srv(req)
+        api = check_grasp(sc, pp, -pn, 0.01, 5.0, rng=0)
+        self.assertEqual((r.success, r.cause), (False, "port"))
+        self.assertEqual(r.cause, api.cause)
+        with self.assertRaises(rospy.ServiceException):
+            req.scene_id = "no_such_scene"
+            srv(req)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("bag_sim", "oracle_node_service", OracleNodeTest)
