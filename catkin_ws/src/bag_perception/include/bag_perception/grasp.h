@@ -6,6 +6,7 @@
 
 #include "bag_perception/box_grasp.h"
 #include "bag_perception/normals.h"
+#include "bag_perception/seal_aware.h"
 #include "bag_perception/strategies.h"
 
 namespace bag_perception {
@@ -15,17 +16,20 @@ struct GraspConfig {
   NormalConfig normals;
   ScoringConfig scoring;
   BoxGraspConfig box;
+  SealAwareConfig seal;
 };
 
 std::string validate(const GraspConfig& config);
 
 struct GraspResult {
   std::vector<GraspCandidate> candidates;  // best first
+  std::vector<SealAwareTerms> seal_terms;  // seal_aware only: the reasons, same order
   StageTimings timings;
 };
 
-// NE / ZE / ASCC on the preprocessed bag cloud; the table normal is ZE's reference.
+// NE / ZE / ASCC / seal_aware on the preprocessed bag cloud; the table normal is ZE's
+// reference. `box` (seal_aware only, may be null) adds a detector's box.
 GraspResult computeCloudGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,
-                               const GraspConfig& config);
+                               const GraspConfig& config, const BoxPrior* box = nullptr);
 
 }  // namespace bag_perception

@@ -12,5 +12,6 @@ namespace bag_perception {
 nlohmann::json toJson(const GraspCandidate& candidate);
 nlohmann::json toJson(const PlaneModel& plane);
 nlohmann::json toJson(const StageTimings& timings);
+nlohmann::json toJson(const SealAwareTerms& terms);
 
 }  // namespace bag_perception

@@ -10,9 +10,10 @@
 
 namespace bag_perception {
 
-enum class Strategy { kNormalError, kZError, kAscc, kYoloBox };
+enum class Strategy { kNormalError, kZError, kAscc, kYoloBox, kSealAware };
 
-// Names as used by the `strategy` parameter: normal_error | z_error | ascc | yolo_box.
+// Names as used by the `strategy` parameter: normal_error | z_error | ascc | yolo_box |
+// seal_aware (issue 7, seal_aware.h).
 bool parseStrategy(const std::string& name, Strategy* strategy);
 std::string toString(Strategy strategy);
 
@@ -42,7 +43,7 @@ struct PointScores {
 };
 
 // Per-point error of eq. 7 (kNormalError), eq. 9 (kZError, reference = table_normal) or
-// eq. 11 (kAscc). kYoloBox is not a per-point strategy and throws kBadConfig.
+// eq. 11 (kAscc). kYoloBox and kSealAware are not per-point strategies and throw kBadConfig.
 PointScores scorePoints(const SurfaceFeatures& features, Strategy strategy,
                         const Eigen::Vector3f& table_normal, double query_radius);
 

@@ -8,11 +8,12 @@ std::string validate(const GraspConfig& config) {
   std::string problem = validate(config.normals);
   if (problem.empty()) problem = validate(config.scoring);
   if (problem.empty()) problem = validate(config.box);
+  if (problem.empty()) problem = validate(config.seal);
   return problem;
 }
 
 GraspResult computeCloudGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,
-                               const GraspConfig& config) {
+                               const GraspConfig& config, const BoxPrior* box) {
   const std::string problem = validate(config);
   if (!problem.empty()) throw PerceptionError(ErrorCode::kBadConfig, problem);
   if (config.strategy == Strategy::kYoloBox) {
@@ -22,6 +23,13 @@ GraspResult computeCloudGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMode
     throw PerceptionError(ErrorCode::kEmptyInput, "bag cloud has no points");
   }
   GraspResult result;
+  if (config.strategy == Strategy::kSealAware) {
+    SealAwareResult seal = sealAwareGrasps(bag_cloud, table, config.normals, config.scoring, config.seal, box);
+    result.candidates = std::move(seal.candidates);
+    result.seal_terms = std::move(seal.terms);
+    result.timings = std::move(seal.timings);
+    return result;
+  }
   StageTimer timer(&result.timings);
   const SurfaceFeatures features = computeSurfaceFeatures(bag_cloud, config.normals);
   timer.mark("normals");

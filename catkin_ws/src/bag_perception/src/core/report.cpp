@@ -1,5 +1,7 @@
 #include "bag_perception/report.h"
 
+#include <cmath>
+
 #include "bag_perception/orientation.h"
 
 namespace bag_perception {
@@ -28,6 +30,25 @@ nlohmann::json toJson(const GraspCandidate& c) {
 nlohmann::json toJson(const PlaneModel& plane) {
   const Eigen::Vector4f k = plane.coefficients();
   return {{"coefficients", {k[0], k[1], k[2], k[3]}}, {"inliers", plane.inliers}};
+}
+
+nlohmann::json toJson(const SealAwareTerms& t) {
+  auto finite = [](float v) -> nlohmann::json { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"valid", t.valid},
+          {"reasons", t.reasons},
+          {"boundary_distance", finite(t.boundary_distance)},
+          {"body_distance", finite(t.body_distance)},
+          {"rim_coverage", finite(t.rim_coverage)},
+          {"rim_rms", finite(t.rim_rms)},
+          {"rim_max_deviation", finite(t.rim_max_deviation)},
+          {"hole_fraction", finite(t.hole_fraction)},
+          {"interior_rise", finite(t.interior_rise)},
+          {"approach_angle", finite(t.approach_angle)},
+          {"moment_arm", finite(t.moment_arm)},
+          {"seal_cost", finite(t.seal_cost)},
+          {"hold_cost", finite(t.hold_cost)},
+          {"angle_cost", finite(t.angle_cost)},
+          {"total", finite(t.total)}};
 }
 
 nlohmann::json toJson(const StageTimings& timings) {

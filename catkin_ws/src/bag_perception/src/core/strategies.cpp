@@ -25,6 +25,7 @@ bool parseStrategy(const std::string& name, Strategy* strategy) {
   else if (name == "z_error") *strategy = Strategy::kZError;
   else if (name == "ascc") *strategy = Strategy::kAscc;
   else if (name == "yolo_box") *strategy = Strategy::kYoloBox;
+  else if (name == "seal_aware") *strategy = Strategy::kSealAware;
   else return false;
   return true;
 }
@@ -35,6 +36,7 @@ std::string toString(Strategy strategy) {
     case Strategy::kZError: return "z_error";
     case Strategy::kAscc: return "ascc";
     case Strategy::kYoloBox: return "yolo_box";
+    case Strategy::kSealAware: return "seal_aware";
   }
   return "unknown";
 }
@@ -52,8 +54,8 @@ std::string validate(const ScoringConfig& c) {
 
 PointScores scorePoints(const SurfaceFeatures& features, Strategy strategy,
                         const Eigen::Vector3f& table_normal, double query_radius) {
-  if (strategy == Strategy::kYoloBox) {
-    throw PerceptionError(ErrorCode::kBadConfig, "yolo_box does not score cloud points");
+  if (strategy == Strategy::kYoloBox || strategy == Strategy::kSealAware) {
+    throw PerceptionError(ErrorCode::kBadConfig, toString(strategy) + " does not score cloud points one by one");
   }
   const Cloud& cloud = *features.points;
   const NormalCloud& normals = *features.normals;
@@ -78,7 +80,8 @@ PointScores scorePoints(const SurfaceFeatures& features, Strategy strategy,
         case Strategy::kNormalError: sum += angleBetween(n_q, n_i); break;   // eq. 7
         case Strategy::kZError: sum += angleBetween(z_ref, n_i); break;      // eq. 9
         case Strategy::kAscc: sum += features.small_plane_curvature[i]; break;  // eq. 11
-        case Strategy::kYoloBox: break;
+        case Strategy::kYoloBox:
+        case Strategy::kSealAware: break;
       }
       ++k;
     }

@@ -1,5 +1,5 @@
 // grasp_cli: the bag_perception core on a PCD file, no ROS master. Prints one JSON object.
-//   grasp_cli --strategy normal_error|z_error|ascc|yolo_box [--box x1,y1,x2,y2]
+//   grasp_cli --strategy normal_error|z_error|ascc|yolo_box|seal_aware [--box x1,y1,x2,y2]
 //             [--set name=value ...] [--candidates] [--save-bag BAG.pcd] CLOUD.pcd
 #include <cstdio>
 #include <iostream>
@@ -32,7 +32,7 @@ struct Options {
 
 int usage(const std::string& problem) {
   std::cerr << "grasp_cli: " << problem << "\n"
-            << "usage: grasp_cli --strategy normal_error|z_error|ascc|yolo_box "
+            << "usage: grasp_cli --strategy normal_error|z_error|ascc|yolo_box|seal_aware "
                "[--box x1,y1,x2,y2] [--set name=value ...] [--candidates] [--save-bag BAG.pcd] CLOUD.pcd\n"
             << "parameters for --set:";
   for (const auto* list : {&bp::preprocessParameters(), &bp::graspParameters()}) {
@@ -101,8 +101,18 @@ nlohmann::json run(const Options& opt, const bp::PipelineConfig& config) {
     out["table"] = nullptr;
   } else {
     const bp::PreprocessResult pre = bp::preprocess(*cloud, config.preprocess);
-    const bp::GraspResult grasp = bp::computeCloudGrasps(pre.bag_cloud, pre.table, config.grasp);
+    // seal_aware takes the detector box when one is given (--box).
+    bp::BoxPrior prior;
+    const bool use_box = strategy == bp::Strategy::kSealAware && opt.has_box;
+    if (use_box) prior = bp::makeBoxPrior(*cloud, opt.box);
+    const bp::GraspResult grasp =
+        bp::computeCloudGrasps(pre.bag_cloud, pre.table, config.grasp, use_box ? &prior : nullptr);
     candidates = grasp.candidates;
+    if (strategy == bp::Strategy::kSealAware) {
+      out["seal_aware"] = nlohmann::json::array();
+      for (const auto& t : grasp.seal_terms) out["seal_aware"].push_back(bp::toJson(t));
+      out["grasp_terms"] = bp::toJson(grasp.seal_terms.front());
+    }
     timings = pre.timings;
     timings.insert(timings.end(), grasp.timings.begin(), grasp.timings.end());
     out["table"] = bp::toJson(pre.table);

@@ -93,7 +93,8 @@ int main(int argc, char** argv) {
         written = out_dir + "/" + stem + "_" + std::to_string(size.first) + "x" + std::to_string(size.second) + ".pcd";
         pcl::io::savePCDFileBinary(written, *cloud);
       }
-      for (bp::Strategy s : {bp::Strategy::kNormalError, bp::Strategy::kZError, bp::Strategy::kAscc}) {
+      for (bp::Strategy s : {bp::Strategy::kNormalError, bp::Strategy::kZError, bp::Strategy::kAscc,
+                             bp::Strategy::kSealAware}) {
         nlohmann::json row = timeCloud(*cloud, s, repeat);
         row["cloud"] = stem;
         row["resolution"] = std::to_string(size.first) + "x" + std::to_string(size.second);

@@ -1,0 +1,116 @@
+// seal_aware (issue 7, beyond the paper): candidates whose whole cup footprint lies on the
+// bag's body, scored by the predicted seal (the cup rim projected onto the observed
+// surface), the predicted hold (moment arm to the centre of mass) and the approach angle,
+// with the ports and seam flange rejected by geometry (and a detector box when present).
+// Returns a ranked list with the reasons behind every score.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "bag_perception/box_grasp.h"
+#include "bag_perception/normals.h"
+#include "bag_perception/strategies.h"
+#include "bag_perception/types.h"
+
+namespace bag_perception {
+
+struct SealAwareConfig {
+  // Cup rim radius (m): the paper's 50 mm cup.
+  double cup_radius = 0.025;
+  // The footprint (cup_radius + edge_margin) must lie inside the outline and the body.
+  double edge_margin = 0.005;
+  // Cell edge (m) of the outline grid in the bag's principal plane.
+  double grid_resolution = 0.005;
+  // Body = cells within body_drop (m) of the bag's top (95th height percentile along
+  // the plane normal); the seam flange and ports lie lower (bag_sim: flange at ~40 % of
+  // the thickness, >= 20 mm below the top).
+  double body_drop = 0.012;
+  // Rim projection: angular bins and half width (m) of the rim annulus.
+  int rim_bins = 24;
+  double rim_band = 0.004;
+  // Hard seal limits: fraction of rim bins with a point, largest rim point distance
+  // from the rim's least-squares plane (m, the lip's compliance), highest interior point
+  // above that plane (m), fraction of empty interior cells (holes).
+  double min_rim_coverage = 0.9;
+  double max_rim_deviation = 0.0025;
+  double max_interior_rise = 0.005;
+  double max_hole_fraction = 0.2;
+  // Largest angle (rad) between the rim plane's normal and the table normal.
+  double max_approach_angle = 0.70;
+  // Moment arm (m) that costs 1 in the hold term (distance from the centre of mass).
+  double moment_arm_scale = 0.06;
+  // Weight of the detector box centre in the centre-of-mass estimate (0..1).
+  double box_centre_weight = 0.5;
+  // A plane holding this fraction of the cluster with the rest on its camera side is a
+  // support (tilting platform) and is removed with what lies within support_clearance.
+  double support_min_fraction = 0.2;
+  double support_clearance = 0.01;
+  double cluster_tolerance = 0.02;
+  // Ranking = weight_seal*seal + weight_hold*hold + weight_angle*angle (lower is better).
+  double weight_seal = 1.0;
+  double weight_hold = 1.0;
+  double weight_angle = 0.5;
+};
+
+std::string validate(const SealAwareConfig& config);
+
+// What a detector adds: the box (pixels) with the camera intrinsics to project into it,
+// and the 3D point at its centre pixel.
+struct BoxPrior {
+  PixelBox box;
+  float fx = 0, fy = 0, cx = 0, cy = 0;
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+};
+
+// Intrinsics fitted to the organized cloud (u = fx x/z + cx, least squares) and the box
+// centre point (nearest valid pixel). Throws like boxCentreGrasp's pixel lookup, or
+// kNotOrganized when the cloud cannot give intrinsics.
+BoxPrior makeBoxPrior(const Cloud& organized, const PixelBox& box);
+
+struct SealAwareTerms {
+  bool valid = false;
+  std::string reasons;            // why rejected / the numbers behind the score
+  float boundary_distance = 0;    // m, footprint centre to the projected outline
+  float body_distance = 0;        // m, to the nearest low (flange / port) or outside cell
+  float rim_coverage = 0;         // fraction of rim bins holding a point
+  float rim_rms = 0;              // m, rim points about their plane
+  float rim_max_deviation = 0;    // m
+  float hole_fraction = 0;        // empty interior cells
+  float interior_rise = 0;        // m, highest interior point above the rim plane
+  float approach_angle = 0;       // rad, rim-plane normal vs table normal
+  float moment_arm = 0;           // m, horizontal distance to the centre of mass
+  float seal_cost = 0, hold_cost = 0, angle_cost = 0, total = 0;
+};
+
+struct SealAwareResult {
+  std::vector<GraspCandidate> candidates;  // ranked: valid first, then by total
+  std::vector<SealAwareTerms> terms;       // same order
+  Cloud::Ptr body_cloud;                   // the cluster after support removal
+  Eigen::Vector3f centre_of_mass = Eigen::Vector3f::Zero();
+  bool support_removed = false;
+  int evaluated = 0;  // candidates whose rim was projected
+  StageTimings timings;
+};
+
+// Grid pieces, exposed for tests. A mask is row-major, width*height, 1 = inside.
+// Euclidean distance (in cells) from each cell to the nearest outside cell (or the grid
+// border, which counts as outside); 0 for outside cells.
+std::vector<float> distanceToOutside(const std::vector<unsigned char>& mask, int width, int height);
+
+struct RimProjection {
+  float coverage = 0, rms = 0, max_deviation = 0, hole_fraction = 1, interior_rise = 0;
+  Eigen::Vector3f plane_normal = Eigen::Vector3f::UnitZ();  // rim plane, oriented like `normal`
+  int rim_points = 0;
+};
+// Projects the rim (radius, band, bins) centred on `centre` with axis `normal` onto
+// the points (indices = a neighbourhood of centre).
+RimProjection projectRim(const Cloud& cloud, const std::vector<int>& indices, const Eigen::Vector3f& centre,
+                         const Eigen::Vector3f& normal, const SealAwareConfig& config);
+
+// The strategy on the preprocessed bag cluster. box may be null.
+SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,
+                                const NormalConfig& normals, const ScoringConfig& scoring,
+                                const SealAwareConfig& config, const BoxPrior* box = nullptr);
+
+}  // namespace bag_perception

@@ -1,0 +1,579 @@
+#include "bag_perception/seal_aware.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include "bag_perception/stage_timer.h"
+
+namespace bag_perception {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+bool isFinite(const Point& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+
+// 1D squared Euclidean distance transform (Felzenszwalb & Huttenlocher 2012) of f.
+// Every f must be finite (inside cells carry a large value).
+void squaredDistance1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v,
+                       std::vector<float>& z) {
+  const int n = static_cast<int>(f.size());
+  d.resize(n);
+  v.assign(n, 0);
+  z.assign(n + 1, 0.0f);
+  int k = 0;
+  z[0] = -kInf;
+  z[1] = kInf;
+  for (int q = 1; q < n; ++q) {
+    float s = 0.0f;
+    while (true) {
+      const int p = v[k];
+      s = ((f[q] + static_cast<float>(q) * q) - (f[p] + static_cast<float>(p) * p)) / (2.0f * (q - p));
+      if (s <= z[k] && k > 0) {
+        --k;
+        continue;
+      }
+      break;
+    }
+    if (s <= z[k]) {  // k == 0: q replaces the only parabola
+      v[0] = q;
+      z[0] = -kInf;
+      z[1] = kInf;
+      continue;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = kInf;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    const float dq = static_cast<float>(q - v[k]);
+    d[q] = dq * dq + f[v[k]];
+  }
+}
+
+std::string mm(float metres) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(1);
+  s << metres * 1000.0f << " mm";
+  return s.str();
+}
+
+std::string deg(float rad) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(1);
+  s << rad * 180.0f / static_cast<float>(M_PI) << " deg";
+  return s.str();
+}
+
+std::string pct(float fraction) {
+  std::ostringstream s;
+  s << static_cast<int>(std::lround(fraction * 100.0f)) << " %";
+  return s.str();
+}
+
+// Morphological closing (3x3 dilation then erosion) fills one-cell gaps of the voxel
+// sampling seen through the projection.
+std::vector<unsigned char> close3x3(const std::vector<unsigned char>& m, int w, int h) {
+  auto pass = [&](const std::vector<unsigned char>& in, bool dilate) {
+    std::vector<unsigned char> out(in.size(), 0);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        bool any = false, all = true;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            const bool v = xx >= 0 && yy >= 0 && xx < w && yy < h && in[yy * w + xx];
+            any = any || v;
+            all = all && v;
+          }
+        }
+        out[y * w + x] = dilate ? any : all;
+      }
+    }
+    return out;
+  };
+  return pass(pass(m, true), false);
+}
+
+// Removes a support plane (tilting platform) that the preprocessing left in the cluster:
+// a plane holding a large part of the cluster with (almost) everything else on its
+// camera side. Returns the largest cluster of what lies above it, or the input.
+Cloud::ConstPtr removeSupport(const Cloud::ConstPtr& cloud, const Eigen::Vector3f& viewpoint,
+                              const SealAwareConfig& config, bool* removed) {
+  *removed = false;
+  if (cloud->size() < 50) return cloud;
+  pcl::SACSegmentation<Point> seg;
+  seg.setModelType(pcl::SACMODEL_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(0.006);
+  seg.setMaxIterations(100);
+  seg.setOptimizeCoefficients(true);
+  seg.setInputCloud(cloud);
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients k;
+  seg.segment(inliers, k);
+  if (k.values.size() != 4 ||
+      inliers.indices.size() < config.support_min_fraction * static_cast<double>(cloud->size())) {
+    return cloud;
+  }
+  PlaneModel plane;
+  const Eigen::Vector3f n(k.values[0], k.values[1], k.values[2]);
+  plane.normal = n / n.norm();
+  plane.d = k.values[3] / n.norm();
+  if (plane.signedDistance(viewpoint) < 0.0f) {
+    plane.normal = -plane.normal;
+    plane.d = -plane.d;
+  }
+  const float clearance = static_cast<float>(config.support_clearance);
+  int above = 0, below = 0;
+  for (const auto& p : cloud->points) {
+    const float s = plane.signedDistance(p.getVector3fMap());
+    if (s > clearance) ++above;
+    else if (s < -clearance) ++below;
+  }
+  // A bag's own top face has the body sides and the flange below it, a support has the bag above.
+  if (above < 50 || above < 4 * below) return cloud;
+  Cloud::Ptr rest(new Cloud);
+  for (const auto& p : cloud->points) {
+    if (plane.signedDistance(p.getVector3fMap()) > clearance) rest->push_back(p);
+  }
+  pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>(false));
+  tree->setInputCloud(rest);
+  std::vector<pcl::PointIndices> clusters;
+  pcl::EuclideanClusterExtraction<Point> extraction;
+  extraction.setClusterTolerance(config.cluster_tolerance);
+  extraction.setMinClusterSize(30);
+  extraction.setSearchMethod(tree);
+  extraction.setInputCloud(rest);
+  extraction.extract(clusters);
+  if (clusters.empty()) return cloud;
+  const auto largest = std::max_element(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) {
+    return a.indices.size() < b.indices.size();
+  });
+  Cloud::Ptr out(new Cloud);
+  out->reserve(largest->indices.size());
+  for (int i : largest->indices) out->push_back(rest->points[i]);
+  out->header = cloud->header;
+  *removed = true;
+  return out;
+}
+
+struct PlaneGrid {
+  Eigen::Vector3f origin, e1, e2, e3;  // e3: plane normal toward the camera
+  float res = 0.005f;
+  float s0 = 0, t0 = 0;
+  int width = 0, height = 0;
+  std::vector<float> outline_distance;  // m
+  std::vector<float> body_distance;     // m
+  float top = 0;                        // 95th height percentile (m along e3)
+
+  bool cell(const Eigen::Vector3f& p, int* index) const {
+    const Eigen::Vector3f d = p - origin;
+    const int x = static_cast<int>(std::floor((d.dot(e1) - s0) / res));
+    const int y = static_cast<int>(std::floor((d.dot(e2) - t0) / res));
+    if (x < 0 || y < 0 || x >= width || y >= height) return false;
+    *index = y * width + x;
+    return true;
+  }
+};
+
+PlaneGrid buildGrid(const Cloud& cloud, const PlaneModel& table, const Eigen::Vector3f& viewpoint,
+                    const SealAwareConfig& config) {
+  PlaneGrid g;
+  g.res = static_cast<float>(config.grid_resolution);
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+  for (const auto& p : cloud.points) mean += p.getVector3fMap();
+  mean /= static_cast<float>(cloud.size());
+  Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
+  for (const auto& p : cloud.points) {
+    const Eigen::Vector3f d = p.getVector3fMap() - mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(cov);
+  g.origin = mean;
+  g.e3 = eig.eigenvectors().col(0).normalized();
+  if (g.e3.dot(viewpoint - mean) < 0) g.e3 = -g.e3;
+  // A cluster without a clear thin axis (a cap seen edge-on) falls back to the table.
+  const Eigen::Vector3f up = table.normal.normalized();
+  if (std::acos(std::clamp(g.e3.dot(up), -1.0f, 1.0f)) > 60.0f * static_cast<float>(M_PI) / 180.0f) g.e3 = up;
+  g.e1 = (eig.eigenvectors().col(2) - eig.eigenvectors().col(2).dot(g.e3) * g.e3).normalized();
+  if (!g.e1.allFinite()) g.e1 = g.e3.unitOrthogonal();
+  g.e2 = g.e3.cross(g.e1);
+
+  float smin = kInf, smax = -kInf, tmin = kInf, tmax = -kInf;
+  std::vector<float> heights;
+  heights.reserve(cloud.size());
+  for (const auto& p : cloud.points) {
+    const Eigen::Vector3f d = p.getVector3fMap() - mean;
+    smin = std::min(smin, d.dot(g.e1));
+    smax = std::max(smax, d.dot(g.e1));
+    tmin = std::min(tmin, d.dot(g.e2));
+    tmax = std::max(tmax, d.dot(g.e2));
+    heights.push_back(d.dot(g.e3));
+  }
+  const int pad = 2;
+  // Lattice-aligned: the extreme points fall on cell centres.
+  g.s0 = smin - (pad + 0.5f) * g.res;
+  g.t0 = tmin - (pad + 0.5f) * g.res;
+  g.width = std::min(1000, static_cast<int>(std::ceil((smax - smin) / g.res)) + 2 * pad + 1);
+  g.height = std::min(1000, static_cast<int>(std::ceil((tmax - tmin) / g.res)) + 2 * pad + 1);
+  const std::size_t n95 = static_cast<std::size_t>(0.95 * (heights.size() - 1));
+  std::vector<float> sorted = heights;
+  std::nth_element(sorted.begin(), sorted.begin() + n95, sorted.end());
+  g.top = sorted[n95];
+
+  const int cells = g.width * g.height;
+  std::vector<unsigned char> occupied(cells, 0), body(cells, 0);
+  const float body_floor = g.top - static_cast<float>(config.body_drop);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    int c;
+    if (!g.cell(cloud.points[i].getVector3fMap(), &c)) continue;
+    occupied[c] = 1;
+    if (heights[i] >= body_floor) body[c] = 1;
+  }
+  occupied = close3x3(occupied, g.width, g.height);
+  body = close3x3(body, g.width, g.height);
+  for (int c = 0; c < cells; ++c) body[c] = body[c] && occupied[c];
+  auto toMetres = [&](const std::vector<unsigned char>& mask) {
+    std::vector<float> d = distanceToOutside(mask, g.width, g.height);
+    // To the centre of the outermost inside cell (conservative by half a cell).
+    for (float& v : d) v = std::max(0.0f, (v - 1.0f) * g.res);
+    return d;
+  };
+  g.outline_distance = toMetres(occupied);
+  g.body_distance = toMetres(body);
+  return g;
+}
+
+bool insideBox(const BoxPrior& prior, const Eigen::Vector3f& p, float radius) {
+  if (!(p.z() > 0.0f)) return false;
+  const float u = prior.fx * p.x() / p.z() + prior.cx;
+  const float v = prior.fy * p.y() / p.z() + prior.cy;
+  const float ru = prior.fx * radius / p.z(), rv = prior.fy * radius / p.z();
+  return u - ru >= prior.box.xmin && u + ru <= prior.box.xmax && v - rv >= prior.box.ymin &&
+         v + rv <= prior.box.ymax;
+}
+
+}  // namespace
+
+std::string validate(const SealAwareConfig& c) {
+  std::ostringstream err;
+  if (!(c.cup_radius > 0.0 && c.cup_radius <= 0.1))
+    err << "seal_cup_radius must be in (0, 0.1] m, got " << c.cup_radius;
+  else if (!(c.edge_margin >= 0.0 && c.edge_margin <= 0.1))
+    err << "seal_edge_margin must be in [0, 0.1] m, got " << c.edge_margin;
+  else if (!(c.grid_resolution >= 0.001 && c.grid_resolution <= 0.02))
+    err << "seal_grid_resolution must be in [0.001, 0.02] m, got " << c.grid_resolution;
+  else if (!(c.body_drop > 0.0 && c.body_drop <= 0.2))
+    err << "seal_body_drop must be in (0, 0.2] m, got " << c.body_drop;
+  else if (c.rim_bins < 4 || c.rim_bins > 360)
+    err << "seal_rim_bins must be in [4, 360], got " << c.rim_bins;
+  else if (!(c.rim_band > 0.0 && c.rim_band < c.cup_radius))
+    err << "seal_rim_band must be in (0, seal_cup_radius) m, got " << c.rim_band;
+  else if (!(c.min_rim_coverage >= 0.0 && c.min_rim_coverage <= 1.0))
+    err << "seal_min_rim_coverage must be in [0, 1], got " << c.min_rim_coverage;
+  else if (!(c.max_rim_deviation > 0.0))
+    err << "seal_max_rim_deviation must be > 0 m, got " << c.max_rim_deviation;
+  else if (!(c.max_interior_rise > 0.0))
+    err << "seal_max_interior_rise must be > 0 m, got " << c.max_interior_rise;
+  else if (!(c.max_hole_fraction >= 0.0 && c.max_hole_fraction <= 1.0))
+    err << "seal_max_hole_fraction must be in [0, 1], got " << c.max_hole_fraction;
+  else if (!(c.max_approach_angle > 0.0 && c.max_approach_angle <= M_PI / 2))
+    err << "seal_max_approach_angle must be in (0, pi/2] rad, got " << c.max_approach_angle;
+  else if (!(c.moment_arm_scale > 0.0))
+    err << "seal_moment_arm_scale must be > 0 m, got " << c.moment_arm_scale;
+  else if (!(c.box_centre_weight >= 0.0 && c.box_centre_weight <= 1.0))
+    err << "seal_box_centre_weight must be in [0, 1], got " << c.box_centre_weight;
+  else if (!(c.support_min_fraction > 0.0 && c.support_min_fraction <= 1.0))
+    err << "seal_support_min_fraction must be in (0, 1], got " << c.support_min_fraction;
+  else if (!(c.support_clearance > 0.0 && c.support_clearance <= 0.1))
+    err << "seal_support_clearance must be in (0, 0.1] m, got " << c.support_clearance;
+  else if (!(c.cluster_tolerance > 0.0 && c.cluster_tolerance <= 0.2))
+    err << "seal_cluster_tolerance must be in (0, 0.2] m, got " << c.cluster_tolerance;
+  else if (!(c.weight_seal >= 0.0 && c.weight_hold >= 0.0 && c.weight_angle >= 0.0))
+    err << "seal_weight_seal, seal_weight_hold and seal_weight_angle must be >= 0";
+  return err.str();
+}
+
+std::vector<float> distanceToOutside(const std::vector<unsigned char>& mask, int width, int height) {
+  // Pad by one outside cell so the grid border counts as outside.
+  const int w = width + 2, h = height + 2;
+  std::vector<float> grid(static_cast<std::size_t>(w) * h, 0.0f);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) grid[(y + 1) * w + x + 1] = mask[y * width + x] ? 1e12f : 0.0f;
+  std::vector<float> f, d, z;
+  std::vector<int> v;
+  for (int x = 0; x < w; ++x) {
+    f.resize(h);
+    for (int y = 0; y < h; ++y) f[y] = grid[y * w + x];
+    squaredDistance1d(f, d, v, z);
+    for (int y = 0; y < h; ++y) grid[y * w + x] = d[y];
+  }
+  for (int y = 0; y < h; ++y) {
+    f.assign(grid.begin() + y * w, grid.begin() + (y + 1) * w);
+    squaredDistance1d(f, d, v, z);
+    for (int x = 0; x < w; ++x) grid[y * w + x] = d[x];
+  }
+  std::vector<float> out(static_cast<std::size_t>(width) * height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) out[y * width + x] = std::sqrt(grid[(y + 1) * w + x + 1]);
+  return out;
+}
+
+RimProjection projectRim(const Cloud& cloud, const std::vector<int>& indices, const Eigen::Vector3f& centre,
+                         const Eigen::Vector3f& normal, const SealAwareConfig& config) {
+  RimProjection r;
+  const Eigen::Vector3f n = normal.normalized();
+  const Eigen::Vector3f u = n.unitOrthogonal();
+  const Eigen::Vector3f v = n.cross(u);
+  const float R = static_cast<float>(config.cup_radius), band = static_cast<float>(config.rim_band);
+  const int bins = config.rim_bins;
+  constexpr int kRings = 2, kSectors = 8;
+  std::vector<int> bin_count(bins, 0);
+  std::vector<int> interior_cells(kRings * kSectors, 0);
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3f> rim, interior;
+  const float two_pi = 2.0f * static_cast<float>(M_PI);
+  for (int i : indices) {
+    const Eigen::Vector3f d = cloud.points[i].getVector3fMap() - centre;
+    const float x = d.dot(u), y = d.dot(v), h = d.dot(n);
+    const float rho = std::sqrt(x * x + y * y);
+    float angle = std::atan2(y, x);
+    if (angle < 0) angle += two_pi;
+    if (std::abs(rho - R) <= band) {
+      ++bin_count[std::min(bins - 1, static_cast<int>(angle / two_pi * bins))];
+      rim.emplace_back(x, y, h);
+      const Eigen::Vector3d a(1.0, x, y);
+      ata += a * a.transpose();
+      atb += a * h;
+    } else if (rho < R - band) {
+      const int ring = std::min(kRings - 1, static_cast<int>(rho / (R - band) * kRings));
+      const int sector = std::min(kSectors - 1, static_cast<int>(angle / two_pi * kSectors));
+      ++interior_cells[ring * kSectors + sector];
+      interior.emplace_back(x, y, h);
+    }
+  }
+  r.rim_points = static_cast<int>(rim.size());
+  r.coverage = static_cast<float>(std::count_if(bin_count.begin(), bin_count.end(), [](int c) { return c > 0; })) / bins;
+  r.hole_fraction = static_cast<float>(std::count(interior_cells.begin(), interior_cells.end(), 0)) /
+                    static_cast<float>(interior_cells.size());
+  if (rim.size() < 3 || std::abs(ata.determinant()) < 1e-18) {
+    r.rms = r.max_deviation = std::numeric_limits<float>::infinity();
+    r.plane_normal = n;
+    return r;
+  }
+  const Eigen::Vector3d k = ata.ldlt().solve(atb);  // h = k0 + k1 x + k2 y
+  double sq = 0.0, worst = 0.0;
+  for (const auto& p : rim) {
+    const double e = p.z() - (k[0] + k[1] * p.x() + k[2] * p.y());
+    sq += e * e;
+    worst = std::max(worst, std::abs(e));
+  }
+  r.rms = static_cast<float>(std::sqrt(sq / rim.size()));
+  r.max_deviation = static_cast<float>(worst);
+  float rise = 0.0f;
+  for (const auto& p : interior) {
+    rise = std::max(rise, static_cast<float>(p.z() - (k[0] + k[1] * p.x() + k[2] * p.y())));
+  }
+  r.interior_rise = rise;
+  r.plane_normal = (n - static_cast<float>(k[1]) * u - static_cast<float>(k[2]) * v).normalized();
+  return r;
+}
+
+BoxPrior makeBoxPrior(const Cloud& organized, const PixelBox& box) {
+  if (!organized.isOrganized() || organized.width < 2) {
+    throw PerceptionError(ErrorCode::kNotOrganized, "seal_aware's detector box needs the organized cloud");
+  }
+  // u = fx * (x/z) + cx and v = fy * (y/z) + cy by least squares over a pixel lattice.
+  double sx = 0, sxx = 0, su = 0, sxu = 0, sy = 0, syy = 0, sv = 0, syv = 0;
+  int n = 0;
+  for (int v = 0; v < static_cast<int>(organized.height); v += 8) {
+    for (int u = 0; u < static_cast<int>(organized.width); u += 8) {
+      const Point& p = organized.at(u, v);
+      if (!isFinite(p) || !(p.z > 0)) continue;
+      const double a = p.x / p.z, b = p.y / p.z;
+      sx += a; sxx += a * a; su += u; sxu += a * u;
+      sy += b; syy += b * b; sv += v; syv += b * v;
+      ++n;
+    }
+  }
+  const double dx = n * sxx - sx * sx, dy = n * syy - sy * sy;
+  if (n < 10 || dx < 1e-12 || dy < 1e-12) {
+    throw PerceptionError(ErrorCode::kNotOrganized, "too few valid pixels to fit the camera intrinsics");
+  }
+  BoxPrior prior;
+  prior.box = box;
+  prior.fx = static_cast<float>((n * sxu - sx * su) / dx);
+  prior.cx = static_cast<float>((su - prior.fx * sx) / n);
+  prior.fy = static_cast<float>((n * syv - sy * sv) / dy);
+  prior.cy = static_cast<float>((sv - prior.fy * sy) / n);
+  BoxGraspConfig lookup;
+  lookup.min_normal_points = 3;
+  try {
+    prior.centre = boxCentreGrasp(organized, box, lookup).candidate.position;
+  } catch (const PerceptionError& e) {
+    if (e.code() != ErrorCode::kNoCandidate) throw;
+    throw PerceptionError(ErrorCode::kNoValidPixel, std::string("box centre: ") + e.what());
+  }
+  return prior;
+}
+
+SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,
+                                const NormalConfig& normal_config, const ScoringConfig& scoring,
+                                const SealAwareConfig& config, const BoxPrior* box) {
+  std::string problem = validate(config);
+  if (problem.empty()) problem = validate(normal_config);
+  if (problem.empty()) problem = validate(scoring);
+  if (!problem.empty()) throw PerceptionError(ErrorCode::kBadConfig, problem);
+  if (!bag_cloud || bag_cloud->empty()) throw PerceptionError(ErrorCode::kEmptyInput, "bag cloud has no points");
+  SealAwareResult result;
+  StageTimer timer(&result.timings);
+  const Cloud::ConstPtr body = removeSupport(bag_cloud, normal_config.viewpoint, config, &result.support_removed);
+  result.body_cloud.reset(new Cloud(*body));
+  timer.mark("support_removal");
+  const SurfaceFeatures features = computeSurfaceFeatures(body, normal_config);
+  timer.mark("normals");
+  const PlaneGrid grid = buildGrid(*body, table, normal_config.viewpoint, config);
+  timer.mark("outline");
+
+  const Eigen::Vector3f up = table.normal.normalized();
+  Eigen::Vector3f com = Eigen::Vector3f::Zero();
+  for (const auto& p : body->points) com += p.getVector3fMap();
+  com /= static_cast<float>(body->size());
+  if (box != nullptr) {
+    const float w = static_cast<float>(config.box_centre_weight);
+    com = (1.0f - w) * com + w * box->centre;
+  }
+  result.centre_of_mass = com;
+
+  const float footprint = static_cast<float>(config.cup_radius + config.edge_margin);
+  const float search = static_cast<float>(config.cup_radius + config.rim_band + 0.005);
+  std::vector<SealAwareTerms> terms;
+  std::vector<GraspCandidate> candidates;
+  std::vector<int> fails;
+  std::vector<int> sphere;
+  std::vector<float> sq;
+  for (std::size_t i = 0; i < body->size(); ++i) {
+    const Eigen::Vector3f p = body->points[i].getVector3fMap();
+    const Eigen::Vector3f n = features.normals->points[i].getNormalVector3fMap();
+    if (!n.allFinite()) continue;
+    int c;
+    if (!grid.cell(p, &c)) continue;
+    SealAwareTerms t;
+    t.boundary_distance = grid.outline_distance[c];
+    t.body_distance = grid.body_distance[c];
+    const Eigen::Vector3f arm = p - com;
+    t.moment_arm = (arm - arm.dot(up) * up).norm();
+    std::vector<std::string> why;
+    // Cheap geometric rejections first; their rim is not projected.
+    if (t.boundary_distance + 1e-4f < footprint) {
+      why.push_back("edge: footprint centre " + mm(t.boundary_distance) + " from the outline < " + mm(footprint));
+    } else if (t.body_distance + 1e-4f < footprint) {
+      why.push_back("port_or_seam: " + mm(t.body_distance) + " from a low flange/port region < " + mm(footprint));
+    }
+    if (box != nullptr && !insideBox(*box, p, static_cast<float>(config.cup_radius))) {
+      why.push_back("outside_box: the footprint leaves the detector box");
+    }
+    int neighbours = 0;
+    if (why.empty()) {
+      features.tree->radiusSearch(body->points[i], search, sphere, sq);
+      neighbours = static_cast<int>(sphere.size());
+      const RimProjection rim = projectRim(*body, sphere, p, n, config);
+      ++result.evaluated;
+      t.rim_coverage = rim.coverage;
+      t.rim_rms = rim.rms;
+      t.rim_max_deviation = rim.max_deviation;
+      t.hole_fraction = rim.hole_fraction;
+      t.interior_rise = rim.interior_rise;
+      Eigen::Vector3f approach = rim.plane_normal;
+      if (approach.dot(n) < 0) approach = -approach;
+      t.approach_angle = std::acos(std::clamp(approach.dot(up), -1.0f, 1.0f));
+      if (neighbours <= scoring.min_neighbours)
+        why.push_back("sparse: " + std::to_string(neighbours) + " points under the cup <= min_neighbours");
+      if (t.rim_coverage < config.min_rim_coverage)
+        why.push_back("rim_coverage " + pct(t.rim_coverage) + " < " + pct(static_cast<float>(config.min_rim_coverage)));
+      if (!(t.rim_max_deviation <= config.max_rim_deviation))
+        why.push_back("rim_planarity: a rim point " + mm(t.rim_max_deviation) + " off the rim plane > " +
+                      mm(static_cast<float>(config.max_rim_deviation)));
+      if (t.interior_rise > config.max_interior_rise)
+        why.push_back("interior_bump " + mm(t.interior_rise) + " above the rim plane");
+      if (t.hole_fraction > config.max_hole_fraction)
+        why.push_back("holes: " + pct(t.hole_fraction) + " of the interior has no points");
+      if (t.approach_angle > config.max_approach_angle)
+        why.push_back("approach_angle " + deg(t.approach_angle) + " > " + deg(static_cast<float>(config.max_approach_angle)));
+      const float rms = std::isfinite(t.rim_rms) ? t.rim_rms : static_cast<float>(config.max_rim_deviation) * 4.0f;
+      t.seal_cost = rms / static_cast<float>(config.max_rim_deviation) + (1.0f - t.rim_coverage) + t.hole_fraction;
+      t.angle_cost = t.approach_angle / static_cast<float>(config.max_approach_angle);
+      candidates.emplace_back();
+      candidates.back().normal = approach;
+    } else {
+      t.seal_cost = 10.0f;  // unknown: never projected
+      t.angle_cost = std::acos(std::clamp(n.normalized().dot(up), -1.0f, 1.0f)) / static_cast<float>(config.max_approach_angle);
+      candidates.emplace_back();
+      candidates.back().normal = n.normalized();
+    }
+    t.hold_cost = t.moment_arm / static_cast<float>(config.moment_arm_scale);
+    t.total = static_cast<float>(config.weight_seal * t.seal_cost + config.weight_hold * t.hold_cost +
+                                 config.weight_angle * t.angle_cost);
+    t.valid = why.empty();
+    std::ostringstream reasons;
+    if (t.valid) {
+      reasons << "valid: outline " << mm(t.boundary_distance) << ", body " << mm(t.body_distance) << ", rim "
+              << pct(t.rim_coverage) << " covered, rms " << mm(t.rim_rms) << ", max " << mm(t.rim_max_deviation)
+              << ", holes " << pct(t.hole_fraction) << ", approach " << deg(t.approach_angle) << ", moment arm "
+              << mm(t.moment_arm);
+    } else {
+      reasons << "rejected: ";
+      for (std::size_t k = 0; k < why.size(); ++k) reasons << (k ? "; " : "") << why[k];
+    }
+    t.reasons = reasons.str();
+    GraspCandidate& g = candidates.back();
+    g.position = p;
+    g.score = t.total;
+    g.neighbours = neighbours;
+    g.index = static_cast<int>(i);
+    terms.push_back(t);
+    fails.push_back(static_cast<int>(why.size()));
+  }
+  timer.mark("rim_projection");
+  if (candidates.empty()) {
+    throw PerceptionError(ErrorCode::kNoCandidate, "no bag point has a valid normal among " +
+                                                       std::to_string(body->size()) + " points");
+  }
+  std::vector<int> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  // Valid first; then fewer failed checks; then the total; ties by index.
+  auto better = [&](int a, int b) {
+    if (terms[a].valid != terms[b].valid) return terms[a].valid;
+    if (fails[a] != fails[b]) return fails[a] < fails[b];
+    if (terms[a].total != terms[b].total) return terms[a].total < terms[b].total;
+    return a < b;
+  };
+  const std::size_t count = std::min<std::size_t>(order.size(), scoring.max_candidates);
+  std::partial_sort(order.begin(), order.begin() + count, order.end(), better);
+  for (std::size_t r = 0; r < count; ++r) {
+    result.candidates.push_back(candidates[order[r]]);
+    result.terms.push_back(terms[order[r]]);
+  }
+  timer.mark("ranking");
+  return result;
+}
+
+}  // namespace bag_perception

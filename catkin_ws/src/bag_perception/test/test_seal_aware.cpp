@@ -1,0 +1,326 @@
+// seal_aware (issue 7) on constructed clouds with known answers: the distance transform,
+// the graspable area from the outline, the rim projection (planarity on a cylinder,
+// coverage, holes), port / seam rejection, the detector box, support removal, and the
+// strategy on a ray-cast table scene through the normal pipeline.
+#include <cmath>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "bag_perception/grasp.h"
+#include "bag_perception/preprocess.h"
+#include "bag_perception/seal_aware.h"
+#include "synthetic_scenes.h"
+
+namespace bp = bag_perception;
+namespace bt = bag_perception::testing;
+
+namespace {
+
+// Camera at the origin looking along +z; the table is the plane z = 0.8 (normal toward
+// the camera = -z). A height field above the table becomes z = 0.8 - h.
+constexpr float kTableZ = 0.8f;
+
+bp::PlaneModel tablePlane() {
+  bp::PlaneModel plane;
+  plane.normal = Eigen::Vector3f(0.0f, 0.0f, -1.0f);
+  plane.d = kTableZ;  // n.p + d = -z + 0.8
+  return plane;
+}
+
+// Samples h(x, y) on a `step` lattice over [x0,x1]x[y0,y1]; NaN heights are holes.
+bp::Cloud::Ptr heightField(float x0, float x1, float y0, float y1, float step,
+                           const std::function<float(float, float)>& h) {
+  bp::Cloud::Ptr cloud(new bp::Cloud);
+  const int nx = static_cast<int>(std::lround((x1 - x0) / step));
+  const int ny = static_cast<int>(std::lround((y1 - y0) / step));
+  for (int i = 0; i <= nx; ++i) {
+    for (int j = 0; j <= ny; ++j) {
+      const float x = x0 + i * step, y = y0 + j * step;
+      const float z = h(x, y);
+      if (std::isfinite(z)) cloud->push_back(bp::Point(x, y, kTableZ - z));
+    }
+  }
+  return cloud;
+}
+
+bp::SealAwareResult run(const bp::Cloud::Ptr& cloud, const bp::SealAwareConfig& config = bp::SealAwareConfig(),
+                        const bp::BoxPrior* box = nullptr, int max_candidates = 100000) {
+  bp::ScoringConfig scoring;
+  scoring.max_candidates = max_candidates;  // every point, to check each one
+  return bp::sealAwareGrasps(cloud, tablePlane(), bp::NormalConfig(), scoring, config, box);
+}
+
+float footprint(const bp::SealAwareConfig& c = bp::SealAwareConfig()) {
+  return static_cast<float>(c.cup_radius + c.edge_margin);
+}
+
+}  // namespace
+
+TEST(SealAwareGrid, DistanceTransformOfARectangleAndAHole) {
+  const int w = 20, h = 10;
+  std::vector<unsigned char> mask(w * h, 1);
+  std::vector<float> d = bp::distanceToOutside(mask, w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      // Nearest outside cell: straight across to the border (outside the grid).
+      const float expected = static_cast<float>(std::min(std::min(x + 1, w - x), std::min(y + 1, h - y)));
+      EXPECT_FLOAT_EQ(d[y * w + x], expected) << x << "," << y;
+    }
+  }
+  mask[5 * w + 10] = 0;
+  d = bp::distanceToOutside(mask, w, h);
+  EXPECT_FLOAT_EQ(d[5 * w + 10], 0.0f);
+  EXPECT_FLOAT_EQ(d[5 * w + 12], 2.0f);
+  EXPECT_FLOAT_EQ(d[3 * w + 12], std::sqrt(8.0f));  // diagonal to the hole, border is 4 away
+}
+
+TEST(SealAwareBoundary, ValidOnlyWhereTheFootprintFitsInsideTheOutline) {
+  // A flat 200 x 120 mm patch 30 mm above the table: the footprint (30 mm) fits only in
+  // the inner 140 x 60 mm rectangle.
+  const float hx = 0.10f, hy = 0.06f;
+  const auto cloud = heightField(-hx, hx, -hy, hy, 0.005f, [](float, float) { return 0.03f; });
+  const bp::SealAwareResult r = run(cloud);
+  EXPECT_FALSE(r.support_removed);
+  ASSERT_EQ(r.candidates.size(), cloud->size());
+  const float f = footprint();
+  const float tol = 0.0025f;  // half a grid cell
+  int valid = 0, edge = 0;
+  for (std::size_t k = 0; k < r.candidates.size(); ++k) {
+    const Eigen::Vector3f p = r.candidates[k].position;
+    const float to_edge = std::min(hx - std::abs(p.x()), hy - std::abs(p.y()));
+    EXPECT_NEAR(r.terms[k].boundary_distance, to_edge, 1e-4f) << p.transpose();
+    if (r.terms[k].valid) {
+      ++valid;
+      EXPECT_GE(to_edge, f - tol) << p.transpose();
+      EXPECT_GT(r.terms[k].rim_coverage, 0.99f);
+      EXPECT_LT(r.terms[k].rim_max_deviation, 1e-4f);
+      EXPECT_LT(r.terms[k].approach_angle, 0.01f);
+    } else if (to_edge < f - tol) {
+      ++edge;
+      EXPECT_EQ(r.terms[k].reasons.rfind("rejected: edge", 0), 0u) << r.terms[k].reasons;
+    }
+    if (to_edge > f + tol) EXPECT_TRUE(r.terms[k].valid) << r.terms[k].reasons;
+  }
+  EXPECT_GT(valid, 100);
+  EXPECT_GT(edge, 500);
+  // Valid candidates come first; the best is at the centre of mass (the patch centre).
+  EXPECT_TRUE(r.terms.front().valid);
+  EXPECT_LT(r.candidates.front().position.head<2>().norm(), 0.004f);
+  EXPECT_LT(r.terms.front().moment_arm, 0.004f);
+  EXPECT_NEAR(r.candidates.front().normal.z(), -1.0f, 1e-3f);
+  for (std::size_t k = 1; k < r.terms.size(); ++k) {
+    if (r.terms[k].valid) EXPECT_LE(r.terms[k - 1].total, r.terms[k].total);
+  }
+}
+
+TEST(SealAwareRim, CylinderRimDeviationMatchesTheClosedForm) {
+  // Cup on top of a cylinder of radius Rc (axis along x): the rim height is
+  // -rho^2 sin^2(phi) / (2 Rc); its least-squares plane leaves R^2 cos(2 phi) / (4 Rc).
+  const float Rc = 0.10f;
+  const auto cloud = heightField(-0.05f, 0.05f, -0.05f, 0.05f, 0.0005f, [&](float, float y) {
+    return std::sqrt(Rc * Rc - y * y) - Rc;
+  });
+  bp::SealAwareConfig config;
+  config.rim_band = 0.00025;
+  config.rim_bins = 36;
+  std::vector<int> all(cloud->size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const Eigen::Vector3f centre(0.0f, 0.0f, kTableZ);
+  const bp::RimProjection rim = bp::projectRim(*cloud, all, centre, Eigen::Vector3f(0, 0, -1), config);
+  const float R = 0.025f;
+  const float amplitude = R * R / (4.0f * Rc);  // 1.5625 mm
+  EXPECT_NEAR(rim.max_deviation, amplitude, 0.06f * amplitude);
+  EXPECT_NEAR(rim.rms, amplitude / std::sqrt(2.0f), 0.06f * amplitude);
+  EXPECT_FLOAT_EQ(rim.coverage, 1.0f);
+  EXPECT_FLOAT_EQ(rim.hole_fraction, 0.0f);
+  // The crest (y = 0) rises above the rim plane by the same amplitude.
+  EXPECT_NEAR(rim.interior_rise, amplitude, 0.06f * amplitude);
+  EXPECT_LT(std::acos(std::min(1.0f, -rim.plane_normal.z())), 1e-3f);
+}
+
+TEST(SealAwareRim, TiltedPlaneGivesItsNormalAndHolesCount) {
+  // A plane tilted 20 deg about x; a 12 mm hole at the centre empties the whole inner ring
+  // (radius (R - band) / 2 = 10.5 mm): half of the 16 interior cells.
+  const float tilt = 20.0f * static_cast<float>(M_PI) / 180.0f;
+  auto plane = [&](float, float y) { return std::tan(tilt) * y; };
+  auto holed = [&](float x, float y) {
+    return x * x + y * y < 0.012f * 0.012f ? std::numeric_limits<float>::quiet_NaN() : plane(x, y);
+  };
+  const bp::SealAwareConfig config;
+  for (bool with_hole : {false, true}) {
+    const auto cloud = heightField(-0.05f, 0.05f, -0.05f, 0.05f, 0.001f,
+                                   with_hole ? std::function<float(float, float)>(holed) : plane);
+    std::vector<int> all(cloud->size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    const Eigen::Vector3f centre(0.0f, 0.0f, kTableZ);
+    // Projected along the table normal, not the surface normal: the rim plane still
+    // recovers the 20 deg tilt.
+    const bp::RimProjection rim = bp::projectRim(*cloud, all, centre, Eigen::Vector3f(0, 0, -1), config);
+    const Eigen::Vector3f truth = Eigen::Vector3f(0.0f, -std::sin(tilt), -std::cos(tilt));
+    EXPECT_LT(std::acos(std::min(1.0f, rim.plane_normal.dot(truth))), 1e-3f) << rim.plane_normal.transpose();
+    EXPECT_LT(rim.max_deviation, 1e-5f);
+    EXPECT_FLOAT_EQ(rim.coverage, 1.0f);
+    EXPECT_FLOAT_EQ(rim.hole_fraction, with_hole ? 0.5f : 0.0f);
+  }
+}
+
+TEST(SealAwarePorts, FlangeAndPortEndAreRejected) {
+  // A frozen-bag-like height field: body 160 x 100 mm, flat top 30 mm above the table,
+  // a 10 mm seam flange around it at 12 mm and a 30 mm port flange at +x carrying two
+  // port tubes (radius 4 mm along x). Flat and parallel to the table, like the paper's
+  // port failures; the outline alone would accept the port end.
+  const float bx = 0.08f, by = 0.05f;
+  auto h = [&](float x, float y) {
+    if (std::abs(x) <= bx && std::abs(y) <= by) return 0.030f;
+    if (x > bx && x <= bx + 0.030f && std::abs(y) <= by + 0.010f) {
+      for (float yp : {-0.02f, 0.02f}) {
+        const float dy = y - yp;
+        if (std::abs(dy) < 0.004f) return 0.012f + std::sqrt(0.004f * 0.004f - dy * dy);
+      }
+      return 0.012f;
+    }
+    if (std::abs(x) <= bx + 0.010f && std::abs(y) <= by + 0.010f) return 0.012f;
+    return std::numeric_limits<float>::quiet_NaN();
+  };
+  const auto cloud = heightField(-0.10f, 0.12f, -0.07f, 0.07f, 0.005f, h);
+  const bp::SealAwareResult r = run(cloud);
+  const float f = footprint(), tol = 0.0025f;
+  int valid = 0, port_or_seam = 0;
+  for (std::size_t k = 0; k < r.candidates.size(); ++k) {
+    const Eigen::Vector3f p = r.candidates[k].position;
+    const float to_body_edge = std::min(bx - std::abs(p.x()), by - std::abs(p.y()));
+    if (r.terms[k].valid) {
+      ++valid;
+      EXPECT_GE(to_body_edge, f - tol) << p.transpose() << " " << r.terms[k].reasons;
+      EXPECT_LT(p.x(), bx - f + tol);  // never toward the port flange
+    }
+    // On the flange (seam or port) with the footprint inside the outline: port_or_seam.
+    if (r.terms[k].reasons.find("port_or_seam") != std::string::npos) ++port_or_seam;
+    if (p.x() > bx + 0.005f && r.terms[k].boundary_distance >= f) {
+      EXPECT_NE(r.terms[k].reasons.find("port_or_seam"), std::string::npos) << r.terms[k].reasons;
+    }
+    if (to_body_edge > f + tol) EXPECT_TRUE(r.terms[k].valid) << p.transpose() << " " << r.terms[k].reasons;
+  }
+  EXPECT_GT(valid, 50);
+  EXPECT_GT(port_or_seam, 30);
+  // The outline test alone passes points 30 mm inside the port flange's outer rim... it
+  // is the body test that rejects them: pick one on the body edge next to the ports.
+  EXPECT_TRUE(r.terms.front().valid);
+}
+
+TEST(SealAwareBox, CandidatesStayInsideTheDetectorBox) {
+  const auto cloud = heightField(-0.10f, 0.10f, -0.06f, 0.06f, 0.005f, [](float, float) { return 0.03f; });
+  bp::BoxPrior box;
+  box.fx = box.fy = 500.0f;
+  box.cx = 320.0f;
+  box.cy = 240.0f;
+  // Patch spans u in [320 - 500*0.1/0.77, ...]: the box keeps the left (x < 0) half.
+  box.box = {0, 0, 320, 479};
+  box.centre = Eigen::Vector3f(-0.05f, 0.0f, kTableZ - 0.03f);
+  const bp::SealAwareResult r = run(cloud, bp::SealAwareConfig(), &box);
+  int valid = 0;
+  for (std::size_t k = 0; k < r.candidates.size(); ++k) {
+    const Eigen::Vector3f p = r.candidates[k].position;
+    const float u = 500.0f * p.x() / p.z() + 320.0f;
+    const float ru = 500.0f * 0.025f / p.z();
+    if (r.terms[k].valid) {
+      ++valid;
+      EXPECT_LE(u + ru, 320.0f + 1e-3f);
+    } else if (u + ru > 320.5f) {
+      EXPECT_NE(r.terms[k].reasons.find("outside_box"), std::string::npos) << r.terms[k].reasons;
+    }
+  }
+  EXPECT_GT(valid, 20);
+  // The centre of mass moves halfway to the box centre.
+  EXPECT_NEAR(r.centre_of_mass.x(), -0.025f, 1e-3f);
+}
+
+TEST(SealAwareSupport, PlatformUnderTheBagIsRemoved) {
+  // A 30 deg tilted platform (300 x 200 mm) with a flat-topped body on it: the plane is
+  // removed, the body kept.
+  const float tilt = 30.0f * static_cast<float>(M_PI) / 180.0f;
+  const Eigen::Vector3f n(0.0f, std::sin(tilt), -std::cos(tilt));  // toward the camera
+  const Eigen::Vector3f a(1.0f, 0.0f, 0.0f), b = n.cross(a);
+  const Eigen::Vector3f origin(0.0f, 0.0f, 0.75f);
+  bp::Cloud::Ptr cloud(new bp::Cloud);
+  for (float s = -0.15f; s <= 0.15f; s += 0.005f) {
+    for (float t = -0.10f; t <= 0.10f; t += 0.005f) {
+      const bool on_body = std::abs(s) <= 0.06f && std::abs(t) <= 0.04f;
+      const Eigen::Vector3f p = origin + s * a + t * b + (on_body ? 0.03f : 0.0f) * n;
+      cloud->push_back(bp::Point(p.x(), p.y(), p.z()));
+    }
+  }
+  // Body sides, so the cluster is connected as the real one is.
+  for (float s = -0.06f; s <= 0.06f; s += 0.005f)
+    for (float e = 0.005f; e < 0.03f; e += 0.005f)
+      for (float t : {-0.04f, 0.04f}) {
+        const Eigen::Vector3f p = origin + s * a + t * b + e * n;
+        cloud->push_back(bp::Point(p.x(), p.y(), p.z()));
+      }
+  bp::PlaneModel table;
+  table.normal = Eigen::Vector3f(0, 0, -1);
+  table.d = 0.85f;
+  bp::ScoringConfig scoring;
+  const bp::SealAwareResult r =
+      bp::sealAwareGrasps(cloud, table, bp::NormalConfig(), scoring, bp::SealAwareConfig());
+  EXPECT_TRUE(r.support_removed);
+  for (const auto& p : r.body_cloud->points) {
+    EXPECT_GT(n.dot(p.getVector3fMap() - origin), 0.01f);
+  }
+  ASSERT_FALSE(r.candidates.empty());
+  EXPECT_TRUE(r.terms.front().valid) << r.terms.front().reasons;
+  // On the body top, facing along the platform normal: a 30 deg approach.
+  EXPECT_NEAR(n.dot(r.candidates.front().position - origin), 0.03f, 1e-3f);
+  EXPECT_NEAR(r.terms.front().approach_angle, tilt, 0.02f);
+}
+
+TEST(SealAwareBadInput, TooSmallForTheCupGivesRankedRejections) {
+  // 40 x 40 mm: no footprint fits; the list is still ranked and every entry says why.
+  const auto cloud = heightField(-0.02f, 0.02f, -0.02f, 0.02f, 0.005f, [](float, float) { return 0.03f; });
+  const bp::SealAwareResult r = run(cloud, bp::SealAwareConfig(), nullptr, 10);
+  ASSERT_EQ(r.candidates.size(), 10u);
+  for (const auto& t : r.terms) {
+    EXPECT_FALSE(t.valid);
+    EXPECT_EQ(t.reasons.rfind("rejected: edge", 0), 0u) << t.reasons;
+  }
+  bp::SealAwareConfig bad;
+  bad.rim_band = 0.03;
+  try {
+    run(cloud, bad);
+    FAIL() << "no exception";
+  } catch (const bp::PerceptionError& e) {
+    EXPECT_EQ(e.code(), bp::ErrorCode::kBadConfig);
+    EXPECT_NE(std::string(e.what()).find("seal_rim_band"), std::string::npos);
+  }
+}
+
+TEST(SealAwarePipeline, RayCastBoxTopThroughTheNormalPipeline) {
+  bt::Scene scene;
+  scene.boxes.push_back(bt::boxOnTable(scene, {0.02f, -0.03f}, {0.20f, 0.12f, 0.05f}, 0.3f));
+  const bp::PreprocessResult pre = bp::preprocess(*bt::render(scene), bp::PreprocessConfig());
+  bp::GraspConfig config;
+  config.strategy = bp::Strategy::kSealAware;
+  const bp::GraspResult r = bp::computeCloudGrasps(pre.bag_cloud, pre.table, config);
+  ASSERT_EQ(r.candidates.size(), static_cast<std::size_t>(config.scoring.max_candidates));
+  ASSERT_EQ(r.seal_terms.size(), r.candidates.size());
+  const bt::Box& box = scene.boxes[0];
+  for (std::size_t k = 0; k < r.candidates.size(); ++k) {
+    EXPECT_TRUE(r.seal_terms[k].valid) << r.seal_terms[k].reasons;
+    const Eigen::Vector3f local = box.rotation.transpose() * (r.candidates[k].position - box.centre);
+    EXPECT_NEAR(local.z(), box.half_extents.z(), 1e-3f);
+    // The whole cup on the top face (the kept cluster may be smaller than the face).
+    EXPECT_GE(std::min(box.half_extents.x() - std::abs(local.x()), box.half_extents.y() - std::abs(local.y())),
+              footprint() - 0.0025f);
+    EXPECT_LT(std::acos(std::min(1.0f, r.candidates[k].normal.dot(scene.table_normal.normalized()))), 0.035f);
+    EXPECT_FLOAT_EQ(r.candidates[k].score, r.seal_terms[k].total);
+  }
+  // The four paper strategies refuse to be called per point with seal_aware's name.
+  EXPECT_THROW(bp::scorePoints(bp::computeSurfaceFeatures(pre.bag_cloud, config.normals), bp::Strategy::kSealAware,
+                               pre.table.normal, 0.025),
+               bp::PerceptionError);
+  bp::Strategy parsed;
+  ASSERT_TRUE(bp::parseStrategy("seal_aware", &parsed));
+  EXPECT_EQ(parsed, bp::Strategy::kSealAware);
+  EXPECT_EQ(bp::toString(parsed), "seal_aware");
+}
