@@ -113,6 +113,12 @@ ControllerConfig loadControllerConfig(const std::string& yaml_path) {
   c.pick.seal_timeout = num(pk, "seal_timeout", "pick.");
   c.pick.release_time = num(pk, "release_time", "pick.");
   c.pick.motion_timeout_factor = num(pk, "motion_timeout_factor", "pick.");
+  if (pk["max_seal_attempts"]) {  // optional (issue 7); absent = 1, no retry
+    const double v = num(pk, "max_seal_attempts", "pick.");
+    if (v != std::floor(v) || v < 1 || v > 100)
+      throw std::runtime_error("config: 'pick.max_seal_attempts' must be an integer in [1, 100]");
+    c.pick.max_seal_attempts = static_cast<int>(v);
+  }
   c.pick.place_position = v3(pk, "place_position", "pick.");
   const auto qv = vec(pk, "place_quat_xyzw", "pick.", 4);
   c.pick.place_orientation = Eigen::Quaterniond(qv[3], qv[0], qv[1], qv[2]);
@@ -158,6 +164,8 @@ void validateConfig(const ControllerConfig& c) {
     throw std::runtime_error("config: 'pick.no_seal_pressure' must be <= 'pick.seal_pressure_threshold'");
   positive(c.pick.seal_timeout, "pick.seal_timeout");
   nonneg(c.pick.release_time, "pick.release_time");
+  if (c.pick.max_seal_attempts < 1 || c.pick.max_seal_attempts > 100)
+    throw std::runtime_error("config: 'pick.max_seal_attempts' must be in [1, 100]");
   if (!(c.pick.motion_timeout_factor >= 1.0))
     throw std::runtime_error("config: 'pick.motion_timeout_factor' must be >= 1");
   if (std::fabs(c.pick.place_orientation.norm() - 1.0) > 1e-3)
@@ -261,16 +269,47 @@ Status PickSequencer::plan(const Pose& grasp, const JointVector& q0, PickPlan& p
     return s;
   step = "lift";
   if (!(s = planCartesian("lift", q_pushed, p.lifted, 0.0, p.lift_line)).ok) return s;
-  step = "place";
-  JointVector q_place;
-  if (!(s = planJointMove("place", p.lift_line.q.back(), p.place, p.to_place, q_place)).ok) return s;
   step = "home";
   if (!model_->withinLimits(cfg_.pick.home_joints))
     return Status::Fail("unreachable", "home_joints outside the joint limits");
   if (!(s = safety_.checkTarget(model_->fk(cfg_.pick.home_joints))).ok) return s;
-  if (!(s = planJointMoveTo("home", q_place, cfg_.pick.home_joints, p.to_home)).ok) return s;
-  step = "";
-  return Status::Ok();
+  return planPlaceAndHome(p, step);
+}
+
+// The place configuration decides the home move too: a joint-space move home from an
+// IK branch far from home's sweeps the arm out of the envelope. So a place solution is
+// accepted only if the move home from it is valid as well (nearest solution first).
+Status PickSequencer::planPlaceAndHome(PickPlan& p, std::string& step) {
+  step = "place";
+  Status s = safety_.checkTarget(p.place);
+  if (!s.ok) return s;
+  const JointVector from = p.lift_line.q.back();
+  std::vector<JointVector> sols = ik_.solveAll(p.place, from);
+  if (sols.empty()) {
+    const IkResult r = ik_.solve(p.place, from);  // with random restarts
+    if (!r.ok) return Status::Fail("unreachable", r.detail);
+    sols.push_back(r.q);
+  }
+  Status first;
+  std::string first_step;
+  for (size_t i = 0; i < sols.size(); ++i) {
+    step = "place";
+    s = planJointMoveTo("place", from, sols[i], p.to_place);
+    if (s.ok) {
+      step = "home";
+      s = planJointMoveTo("home", sols[i], cfg_.pick.home_joints, p.to_home);
+      if (s.ok) {
+        step = "";
+        return s;
+      }
+    }
+    if (i == 0) {
+      first = s;
+      first_step = step;
+    }
+  }
+  step = first_step;
+  return first;
 }
 
 // ---------------------------------------------------------------- execution
@@ -283,30 +322,30 @@ Status PickSequencer::exec(Backend& b, const Trajectory& tr, ExecOptions opts) {
   return b.execute(tr, opts);
 }
 
-PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b) {
+PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int max_seal_attempts) {
   PickOutcome out;
   const double t0 = b.now();
+  const int max_contacts = max_seal_attempts > 0 ? max_seal_attempts : cfg_.pick.max_seal_attempts;
   if (grasps.empty()) {
     out.cause = "invalid_input";
     out.detail = "no grasp pose given";
     out.failed_step = "input";
     return out;
   }
-  PickPlan plan;
-  Status s;
-  std::string step;
-  const JointVector q0 = b.jointPositions();
-  std::string details;
-  for (size_t i = 0; i < grasps.size(); ++i) {
-    ++out.attempts;
-    s = this->plan(grasps[i], q0, plan, step);
-    if (s.ok) {
-      out.grasp_index = static_cast<int>(i);
-      break;
-    }
-    details += (details.empty() ? "" : "; ") + std::string("grasp ") + std::to_string(i) +
-               ": step=" + step + ": " + s.detail;
-  }
+  const PickConfig& pc = cfg_.pick;
+  auto record = [&](int index, const std::string& step, const Status& st, bool contact, double pressure,
+                    double start) {
+    AttemptRecord a;
+    a.grasp_index = index;
+    a.step = step;
+    a.cause = st.ok ? "" : st.cause;
+    a.detail = st.detail;
+    a.contact = contact;
+    a.vacuum_pressure = pressure;
+    a.start_time = start - t0;
+    a.end_time = b.now() - t0;
+    out.records.push_back(a);
+  };
   auto fail = [&](const Status& st, const std::string& stp) {
     out.success = false;
     out.cause = st.cause;
@@ -314,76 +353,139 @@ PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b) {
     out.detail = "step=" + stp + ": " + st.detail;
     const std::string diag = b.diagnosis();
     if (!diag.empty()) out.detail += " [" + diag + "]";
+    if (out.seal_attempts > 1) {
+      out.detail += "; " + std::to_string(out.seal_attempts) + " seal attempts:";
+      for (const auto& a : out.records)
+        if (a.contact) out.detail += " grasp " + std::to_string(a.grasp_index) + " " + a.cause + ";";
+    }
     out.cycle_time = b.now() - t0;
     return out;
   };
-  if (out.grasp_index < 0) {
-    out.cause = s.cause;
-    out.failed_step = step;
-    out.detail = details;
+  std::size_t next = 0;
+  Status last_seal_failure;
+  while (true) {
+    // Plan the first grasp from `next` on that plans, from where the arm is now.
+    PickPlan plan;
+    Status s;
+    std::string step;
+    const JointVector q0 = b.jointPositions();
+    std::string details;
+    out.grasp_index = -1;
+    for (std::size_t i = next; i < grasps.size(); ++i) {
+      ++out.attempts;
+      const double ts = b.now();
+      s = this->plan(grasps[i], q0, plan, step);
+      if (s.ok) {
+        out.grasp_index = static_cast<int>(i);
+        break;
+      }
+      record(static_cast<int>(i), step, s, false, 0.0, ts);
+      details += (details.empty() ? "" : "; ") + std::string("grasp ") + std::to_string(i) +
+                 ": step=" + step + ": " + s.detail;
+    }
+    if (out.grasp_index < 0) {
+      if (out.seal_attempts > 0) {  // retries ran out of plannable candidates: report the seal
+        Status f = last_seal_failure;
+        f.detail += "; no further candidate could be planned (" + details + ")";
+        return fail(f, "seal");
+      }
+      out.cause = s.cause;
+      out.failed_step = step;
+      out.detail = details;
+      return out;
+    }
+    const int gi = out.grasp_index;
+    const double t_attempt = b.now();
+    ExecOptions plain;
+    out.moved = true;
+    if (!(s = exec(b, plan.to_pregrasp, plain)).ok) {
+      record(gi, "pre_grasp", s, false, 0.0, t_attempt);
+      return fail(s, "pre_grasp");
+    }
+    if (!(s = exec(b, plan.approach_line, plain)).ok) {
+      record(gi, "approach", s, false, 0.0, t_attempt);
+      return fail(s, "approach");
+    }
+    VacuumContext ctx;
+    ctx.cup_center = plan.grasp.translation();
+    ctx.approach = plan.approach;
+    ctx.push_depth = pc.push_depth;
+    ctx.transport_time = plan.lift_line.duration() + plan.to_place.duration();
+    if (on_vacuum) on_vacuum(true);
+    ++out.seal_attempts;
+    if (!(s = b.setVacuum(true, ctx)).ok) {
+      record(gi, "vacuum_on", s, true, 0.0, t_attempt);
+      return fail(s, "vacuum_on");
+    }
+    // Seal wait.
+    const double tw = b.now();
+    double p = b.vacuumPressure();
+    while (p < pc.seal_pressure_threshold && b.now() - tw < pc.seal_timeout) {
+      b.wait(std::min(cfg_.sim.dt, pc.seal_timeout - (b.now() - tw) + 1e-9));
+      p = b.vacuumPressure();
+    }
+    if (p < pc.seal_pressure_threshold) {
+      const std::string diag = b.diagnosis();
+      if (on_vacuum) on_vacuum(false);
+      b.setVacuum(false, ctx);
+      const Status r = exec(b, plan.retreat_line, plain);  // back off the bag
+      Status f = p < pc.no_seal_pressure
+                     ? Status::Fail("no_seal", "vacuum pressure " + std::to_string(p) +
+                                                   " Pa after " + std::to_string(pc.seal_timeout) +
+                                                   " s (no seal below " +
+                                                   std::to_string(pc.no_seal_pressure) + " Pa)")
+                     : Status::Fail("timeout", "vacuum pressure " + std::to_string(p) +
+                                                   " Pa did not reach the seal threshold " +
+                                                   std::to_string(pc.seal_pressure_threshold) +
+                                                   " Pa within " + std::to_string(pc.seal_timeout) + " s");
+      if (!r.ok) f.detail += "; retreat failed: " + r.cause + " " + r.detail;
+      Status recorded = f;
+      if (!diag.empty()) recorded.detail += " [" + diag + "]";
+      record(gi, "seal", recorded, true, p, t_attempt);
+      if (r.ok && out.seal_attempts < max_contacts && static_cast<std::size_t>(gi) + 1 < grasps.size()) {
+        last_seal_failure = f;
+        next = static_cast<std::size_t>(gi) + 1;
+        continue;  // seal feedback: the next candidate
+      }
+      return fail(f, "seal");
+    }
+    ExecOptions monitored;
+    monitored.monitor_vacuum = true;
+    monitored.min_pressure = pc.seal_pressure_threshold;
+    monitored.starts_lift = true;
+    if (!(s = exec(b, plan.lift_line, monitored)).ok) {
+      if (on_vacuum) on_vacuum(false);
+      b.setVacuum(false, ctx);
+      record(gi, "lift", s, true, p, t_attempt);
+      return fail(s, "lift");
+    }
+    monitored.starts_lift = false;
+    if (!(s = exec(b, plan.to_place, monitored)).ok) {
+      if (on_vacuum) on_vacuum(false);
+      b.setVacuum(false, ctx);
+      record(gi, "place", s, true, p, t_attempt);
+      return fail(s, "place");
+    }
+    if (on_vacuum) on_vacuum(false);
+    if (!(s = b.setVacuum(false, ctx)).ok) {
+      record(gi, "release", s, true, p, t_attempt);
+      return fail(s, "release");
+    }
+    b.wait(pc.release_time);
+    if (!(s = exec(b, plan.to_home, plain)).ok) {
+      record(gi, "home", s, true, p, t_attempt);
+      return fail(s, "home");
+    }
+    record(gi, "", Status::Ok(), true, p, t_attempt);
+    out.success = true;
+    out.cause.clear();
+    out.failed_step.clear();
+    out.detail = "picked with grasp " + std::to_string(out.grasp_index) + " of " +
+                 std::to_string(grasps.size());
+    if (out.seal_attempts > 1) out.detail += " after " + std::to_string(out.seal_attempts - 1) + " failed seal(s)";
+    out.cycle_time = b.now() - t0;
     return out;
   }
-  const PickConfig& pc = cfg_.pick;
-  ExecOptions plain;
-  out.moved = true;
-  if (!(s = exec(b, plan.to_pregrasp, plain)).ok) return fail(s, "pre_grasp");
-  if (!(s = exec(b, plan.approach_line, plain)).ok) return fail(s, "approach");
-  VacuumContext ctx;
-  ctx.cup_center = plan.grasp.translation();
-  ctx.approach = plan.approach;
-  ctx.push_depth = pc.push_depth;
-  ctx.transport_time = plan.lift_line.duration() + plan.to_place.duration();
-  if (on_vacuum) on_vacuum(true);
-  if (!(s = b.setVacuum(true, ctx)).ok) return fail(s, "vacuum_on");
-  // Seal wait.
-  const double tw = b.now();
-  double p = b.vacuumPressure();
-  while (p < pc.seal_pressure_threshold && b.now() - tw < pc.seal_timeout) {
-    b.wait(std::min(cfg_.sim.dt, pc.seal_timeout - (b.now() - tw) + 1e-9));
-    p = b.vacuumPressure();
-  }
-  if (p < pc.seal_pressure_threshold) {
-    if (on_vacuum) on_vacuum(false);
-    b.setVacuum(false, ctx);
-    const Status r = exec(b, plan.retreat_line, plain);  // back off the bag
-    Status f = p < pc.no_seal_pressure
-                   ? Status::Fail("no_seal", "vacuum pressure " + std::to_string(p) +
-                                                 " Pa after " + std::to_string(pc.seal_timeout) +
-                                                 " s (no seal below " +
-                                                 std::to_string(pc.no_seal_pressure) + " Pa)")
-                   : Status::Fail("timeout", "vacuum pressure " + std::to_string(p) +
-                                                 " Pa did not reach the seal threshold " +
-                                                 std::to_string(pc.seal_pressure_threshold) +
-                                                 " Pa within " + std::to_string(pc.seal_timeout) + " s");
-    if (!r.ok) f.detail += "; retreat failed: " + r.cause + " " + r.detail;
-    return fail(f, "seal");
-  }
-  ExecOptions monitored;
-  monitored.monitor_vacuum = true;
-  monitored.min_pressure = pc.seal_pressure_threshold;
-  monitored.starts_lift = true;
-  if (!(s = exec(b, plan.lift_line, monitored)).ok) {
-    if (on_vacuum) on_vacuum(false);
-    b.setVacuum(false, ctx);
-    return fail(s, "lift");
-  }
-  monitored.starts_lift = false;
-  if (!(s = exec(b, plan.to_place, monitored)).ok) {
-    if (on_vacuum) on_vacuum(false);
-    b.setVacuum(false, ctx);
-    return fail(s, "place");
-  }
-  if (on_vacuum) on_vacuum(false);
-  if (!(s = b.setVacuum(false, ctx)).ok) return fail(s, "release");
-  b.wait(pc.release_time);
-  if (!(s = exec(b, plan.to_home, plain)).ok) return fail(s, "home");
-  out.success = true;
-  out.cause.clear();
-  out.failed_step.clear();
-  out.detail = "picked with grasp " + std::to_string(out.grasp_index) + " of " +
-               std::to_string(grasps.size());
-  out.cycle_time = b.now() - t0;
-  return out;
 }
 
 }  // namespace ur5sc

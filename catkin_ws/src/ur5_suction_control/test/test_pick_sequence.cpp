@@ -14,6 +14,7 @@ struct Rig {
   PickSequencer seq{m, cfg};
   OracleAnswer answer;
   int oracle_calls = 0;
+  std::function<OracleAnswer(const VacuumContext&)> rule;  // when set, overrides `answer`
   VacuumContext last_ctx;
   std::vector<SimState> states;
   JointVector q_at_vacuum_on = JointVector::Zero();
@@ -24,7 +25,7 @@ struct Rig {
             [this](const VacuumContext& c) {
               ++oracle_calls;
               last_ctx = c;
-              return answer;
+              return rule ? rule(c) : answer;
             },
             [this](const SimState& s) {
               if (s.vacuum_on && !saw_vacuum) {
@@ -171,4 +172,76 @@ TEST(Config, BadValueIsRefusedNamingTheKey) {
     EXPECT_NE(std::string(e.what()).find("pick.seal_timeout"), std::string::npos) << e.what();
   }
   EXPECT_THROW(loadControllerConfig("/nonexistent.yaml"), std::runtime_error);
+}
+
+// Seal feedback (issue 7): the oracle refuses a seal at y > 0.2 (an edge), seals elsewhere.
+namespace {
+OracleAnswer edgeRule(const VacuumContext& c) {
+  OracleAnswer a;
+  a.ok = true;
+  if (c.cup_center.y() > 0.2) {
+    a.cause = "edge";
+    a.detail = "fake: rim off the bag";
+  } else {
+    a.sealed = a.success = true;
+    a.vacuum_pressure = 52000.0;
+  }
+  return a;
+}
+}  // namespace
+
+TEST(SealRetry, FirstSealFailsSecondCandidateSucceeds) {
+  Rig r;
+  r.rule = edgeRule;
+  const PickOutcome o = r.seq.run({down(0.5, 0.25, 0.05), down(0.5, 0.05, 0.05)}, r.sim, 3);
+  ASSERT_TRUE(o.success) << o.cause << ": " << o.detail;
+  EXPECT_EQ(o.grasp_index, 1);
+  EXPECT_EQ(o.seal_attempts, 2);
+  EXPECT_EQ(o.attempts, 2);
+  EXPECT_EQ(r.oracle_calls, 2);
+  ASSERT_EQ(o.records.size(), 2u);
+  EXPECT_EQ(o.records[0].grasp_index, 0);
+  EXPECT_EQ(o.records[0].cause, "no_seal");
+  EXPECT_EQ(o.records[0].step, "seal");
+  EXPECT_TRUE(o.records[0].contact);
+  EXPECT_LT(o.records[0].vacuum_pressure, 5000.0);
+  EXPECT_NE(o.records[0].detail.find("cause=edge"), std::string::npos) << o.records[0].detail;
+  EXPECT_EQ(o.records[1].grasp_index, 1);
+  EXPECT_EQ(o.records[1].cause, "");
+  EXPECT_GT(o.records[1].vacuum_pressure, 30000.0);
+  EXPECT_LE(o.records[0].end_time, o.records[1].start_time + 1e-9);
+  EXPECT_NEAR(o.records[1].end_time, o.cycle_time, 1e-9);
+  // The second contact was at the second grasp, 1 cm pushed, and the arm ends at home.
+  EXPECT_LT((r.last_ctx.cup_center - Eigen::Vector3d(0.5, 0.05, 0.05)).norm(), 1e-9);
+  EXPECT_LT((r.sim.jointPositions() - r.cfg.pick.home_joints).norm(), 1e-6);
+}
+
+TEST(SealRetry, AttemptLimitAndDefaultNoRetry) {
+  Rig r;
+  r.rule = edgeRule;
+  // Config default (1): the old behaviour, the first no_seal ends the pick.
+  PickOutcome o = r.seq.run({down(0.5, 0.25, 0.05), down(0.5, 0.05, 0.05)}, r.sim);
+  EXPECT_FALSE(o.success);
+  EXPECT_EQ(o.cause, "no_seal");
+  EXPECT_EQ(o.seal_attempts, 1);
+  EXPECT_EQ(r.oracle_calls, 1);
+  // Two allowed, both on the edge: two contacts, then no_seal with both recorded.
+  Rig r2;
+  r2.rule = edgeRule;
+  o = r2.seq.run({down(0.5, 0.25, 0.05), down(0.5, 0.22, 0.05), down(0.5, 0.05, 0.05)}, r2.sim, 2);
+  EXPECT_FALSE(o.success);
+  EXPECT_EQ(o.cause, "no_seal");
+  EXPECT_EQ(o.seal_attempts, 2);
+  EXPECT_EQ(r2.oracle_calls, 2);
+  ASSERT_EQ(o.records.size(), 2u);
+  EXPECT_NE(o.detail.find("2 seal attempts"), std::string::npos) << o.detail;
+  // An unplannable candidate between them is recorded and skipped.
+  Rig r3;
+  r3.rule = edgeRule;
+  o = r3.seq.run({down(0.5, 0.25, 0.05), down(0.88, 0.0, 0.05), down(0.5, 0.0, 0.05)}, r3.sim, 3);
+  ASSERT_TRUE(o.success) << o.detail;
+  EXPECT_EQ(o.grasp_index, 2);
+  ASSERT_EQ(o.records.size(), 3u);
+  EXPECT_EQ(o.records[1].cause, "unreachable");
+  EXPECT_FALSE(o.records[1].contact);
 }

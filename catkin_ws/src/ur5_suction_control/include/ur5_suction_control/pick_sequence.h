@@ -23,6 +23,10 @@ struct PickConfig {
   double seal_timeout = 1.0;
   double release_time = 0.5;
   double motion_timeout_factor = 1.5;
+  // Seal feedback (issue 7): contacts allowed per pick. When the seal is not formed in
+  // time the arm retreats and the next candidate is tried, up to this many contacts.
+  // 1 = no retry (the behaviour before issue 7). YAML key pick.max_seal_attempts, optional.
+  int max_seal_attempts = 1;
   Eigen::Vector3d place_position{0.0, -0.55, 0.35};
   Eigen::Quaterniond place_orientation{0.0, 1.0, 0.0, 0.0};  // (w, x, y, z)
   JointVector home_joints;
@@ -53,6 +57,18 @@ struct PickPlan {
   Trajectory to_pregrasp, approach_line, retreat_line, lift_line, to_place, to_home;
 };
 
+// One grasp candidate tried within a pick: planned only (a planning failure) or executed
+// up to its end (contact, seal, ...). Times in backend seconds since the pick started.
+struct AttemptRecord {
+  int grasp_index = -1;
+  std::string step;   // failed step ("" = this attempt picked the bag)
+  std::string cause;  // "" on success
+  std::string detail;
+  bool contact = false;          // the vacuum was switched on against the bag
+  double vacuum_pressure = 0.0;  // Pa at the end of the seal wait
+  double start_time = 0.0, end_time = 0.0;
+};
+
 struct PickOutcome {
   bool success = false;
   std::string cause, detail, failed_step;
@@ -60,6 +76,8 @@ struct PickOutcome {
   int grasp_index = -1;      // which of the given grasps was used
   double cycle_time = 0.0;   // backend seconds (simulated seconds for sim)
   bool moved = false;        // any motion was commanded
+  int seal_attempts = 0;     // contacts made (vacuum switched on)
+  std::vector<AttemptRecord> records;  // every candidate tried, in order
 };
 
 class PickSequencer {
@@ -68,8 +86,11 @@ class PickSequencer {
   // Plans every motion of a pick from q_current; fails with the named cause and step.
   Status plan(const Pose& grasp, const JointVector& q_current, PickPlan& out,
               std::string& failed_step);
-  // Tries the grasps in order until one plans, then executes it on the backend.
-  PickOutcome run(const std::vector<Pose>& grasps, Backend& backend);
+  // Tries the grasps in order until one plans, then executes it on the backend. When its
+  // seal fails (no_seal / timeout) and fewer than max_seal_attempts contacts were made,
+  // the arm retreats and the remaining grasps are tried the same way.
+  // max_seal_attempts <= 0: the config's pick.max_seal_attempts.
+  PickOutcome run(const std::vector<Pose>& grasps, Backend& backend, int max_seal_attempts = 0);
   // Called with each trajectory just before it is executed (for publishing).
   std::function<void(const Trajectory&)> on_trajectory;
   // Called on vacuum command changes (for publishing the suction command).
@@ -80,6 +101,7 @@ class PickSequencer {
   const SafetyEnvelope& safety() const { return safety_; }
 
  private:
+  Status planPlaceAndHome(PickPlan& p, std::string& step);
   Status planJointMove(const std::string& name, const JointVector& from, const Pose& target,
                        Trajectory& out, JointVector& q_end);
   Status planJointMoveTo(const std::string& name, const JointVector& from,
