@@ -16,7 +16,7 @@ export PATH := $(VENV)/bin:/usr/bin:/bin:$(PATH)
 ENV := $(REPO)/scripts/ros_env.sh $(CATKIN_DEVEL)
 JOBS ?= 2
 
-.PHONY: setup deps build test test-build test-cpp test-py demo bench clean
+.PHONY: setup deps build test test-build test-cpp test-py demo bench experiment train clean
 
 setup: deps build
 
@@ -53,6 +53,13 @@ test: test-cpp test-py
 
 demo: build
 	$(ENV) $(PY) $(REPO)/scripts/demo.py
+
+# The paper's 464-trial protocol through the nodes; QUICK=1 for a reduced grid, REPEAT=N.
+REPEAT ?= 1
+SEED ?= 0
+experiment: build
+	$(ENV) rosrun bag_experiment run_session experiment --repeat $(REPEAT) --seed $(SEED) \
+	  --out $(REPO)/results/experiment$(if $(QUICK),_quick) $(if $(QUICK),--quick)
 
 bench: build
 	CATKIN_DEVEL=$(CATKIN_DEVEL) $(ENV) $(PY) $(REPO)/scripts/bench.py

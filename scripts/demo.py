@@ -1,10 +1,15 @@
 #!/usr/bin/env python3
-"""make demo: the perception pipeline on the real captures with every strategy.
+"""make demo: the main job on built-in defaults.
 
-For each capture in $BAGPICK_REAL_DATA, runs grasp_cli (the same core the nodelets run)
-with normal_error, z_error and ascc, and yolo_box with a box drawn around the chosen
-cluster's pixels (these captures show a mug and cartons, not bags, so no bag detector
-applies; the box stands in for one). Prints each grasp pose and writes results/demo/.
+1. Pick and place, end to end: a handful of bag_sim scenes (small and big bag, several
+   tilts) are written as rosbags, the system is started as a plain rosrun session
+   (roscore, nodelets, detector, controller on the sim backend, oracle), each bag is
+   replayed with `rosbag play` and picked with every strategy. Writes results/demo/
+   report.md, one PNG per pick and trials.csv, and prints the summary table.
+2. Perception on real sensor data: for each capture in $BAGPICK_REAL_DATA, grasp_cli
+   (the same core the nodelets run) with normal_error, z_error and ascc, and yolo_box
+   with a box drawn around the chosen cluster's pixels (the captures show a mug and
+   cartons, not bags, so the bag detector does not apply; the box stands in for one).
 """
 import json
 import os
@@ -18,6 +23,21 @@ from scipy.spatial import cKDTree
 
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "results" / "demo"
+# (size, tilt deg, orientation deg, seed): both sizes, flat to steep.
+DEMO_SCENES = [("small", 0, 0, 11), ("big", 10, 90, 12), ("small", 20, 180, 13), ("big", 30, 270, 14)]
+
+
+def pick_and_place_demo():
+    bags = OUT / "bags"
+    bags.mkdir(parents=True, exist_ok=True)
+    for size, tilt, orientation, seed in DEMO_SCENES:
+        path = bags / f"{size}_t{tilt:02d}_o{orientation:03d}.bag"
+        if not path.exists():
+            subprocess.run(["rosrun", "bag_sim", "write_rosbag", "--out", str(path), "--size", size, "--tilt",
+                            str(tilt), "--orientation", str(orientation), "--seed", str(seed), "--frames", "2"],
+                           check=True)
+    subprocess.run(["rosrun", "bag_experiment", "run_session", "demo", "--bags", str(bags), "--out", str(OUT)],
+                   check=True)
 
 
 def grasp_cli(*args):
@@ -48,11 +68,16 @@ def describe(result):
 
 
 def main():
+    OUT.mkdir(parents=True, exist_ok=True)
+    pick_and_place_demo()
+    real_capture_demo()
+
+
+def real_capture_demo():
     data = Path(os.environ.get("BAGPICK_REAL_DATA", REPO.parent / "shared" / "data" / "real"))
     captures = sorted(data.glob("*.pcd"))
     if not captures:
         sys.exit(f"demo: no captures in {data} (set BAGPICK_REAL_DATA)")
-    OUT.mkdir(parents=True, exist_ok=True)
     report, lines = {}, ["# make demo: grasp poses on the real captures (camera frame)", ""]
     for capture in captures:
         print(f"\n{capture.name}")
@@ -72,8 +97,8 @@ def main():
             lines.append(f"| {strategy} | {text} |")
         lines.append("")
     (OUT / "grasps.json").write_text(json.dumps(report, indent=2))
-    (OUT / "report.md").write_text("\n".join(lines))
-    print(f"\nwrote {OUT / 'report.md'} and grasps.json")
+    (OUT / "real_captures.md").write_text("\n".join(lines))
+    print(f"\nwrote {OUT / 'real_captures.md'} and grasps.json")
 
 
 if __name__ == "__main__":

@@ -3,7 +3,8 @@
 Cell geometry (also in config/camera_extrinsics.yaml and the README):
   * base_link z is up; the robot stands on the table, the table top is the plane z = 0.
   * the workspace centre is (0.50, 0.00, 0) m; bags are placed within +-0.15 m of it.
-  * the tilting platform: a wooden board lying on the table, hinged on its -x edge
+  * the tilting platform: a wooden board (0.8 x the bag outline, so that the bag hides
+    most of it, as the paper describes) lying on the table, hinged on its -x edge
     (local frame), raised by a metal bar under its +x end to the tilt angle, with a
     low stop strip along the hinged edge that keeps the frozen bag from sliding down.
     Orientation rotates board and bag together about the table normal (the paper).
@@ -18,6 +19,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import bag as bagmod
+
+# Board edge length as a fraction of the bag outline it carries (see build_scene).
+PLATFORM_FRACTION = 0.8
 from .bag import (PART_TABLE, PART_PLATFORM, PART_DISTRACTOR, PART_STONE, COLOURS)
 from .geometry import (rot_x, rot_y, rot_z, make_T, apply_T, box_mesh, ellipsoid_mesh,
                        cylinder_mesh, face_normals)
@@ -259,8 +263,11 @@ def build_scene(spec):
         ori = np.radians(b.get("orientation_deg", 0.0))
         support = b.get("support", "table")
         if support == "platform":
-            Lp = bm.outer[0] + 0.10
-            Wp = bm.outer[1] + 0.10
+            # The paper (Bag Orientation-Tilt Angles): "most part of the platform is
+            # hidden behind the bag"; a board smaller than the bag's outline is what the
+            # camera above then sees: bag, and the board only at a steep enough tilt.
+            Lp = PLATFORM_FRACTION * bm.outer[0]
+            Wp = PLATFORM_FRACTION * bm.outer[1]
             th = 0.018
             # platform frame: origin at the board centre on its top face
             T_ori = make_T(rot_z(ori), [b["x"], b["y"], 0.0])

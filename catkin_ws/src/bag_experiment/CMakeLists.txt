@@ -1,0 +1,9 @@
+cmake_minimum_required(VERSION 3.10)
+project(bag_experiment)
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+# Plain install(PROGRAMS): catkin's devel wrappers pin /usr/bin/python3, which cannot
+# import the venv's torch/open3d; the scripts use `env python3` with the venv on PATH.
+install(PROGRAMS scripts/run_session
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

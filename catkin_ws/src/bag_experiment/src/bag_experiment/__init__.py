@@ -1,0 +1,1 @@
+"""bag_experiment: trial grids, statistics and reports (no rospy here); ROS parts in ros_driver."""

@@ -1,0 +1,72 @@
+"""The paper's trial protocol ("Bag Orientation-Tilt Angles"): per strategy and bag size,
+4 orientations x 4 tilt angles x 3 trials + 10 random orientation-tilt combinations = 58;
+232 per size over the four strategies, 464 in all.
+
+Strategies are compared on the same scenes (a paired design): trial k of a cell is one
+scene, picked once by every strategy, each pick on the untouched scene.
+"""
+from dataclasses import dataclass, asdict
+
+ORIENTATIONS_DEG = (0, 90, 180, 270)
+TILTS_DEG = (0, 10, 20, 30)
+SIZES = ("small", "big")
+PAPER_STRATEGIES = ("yolo_box", "normal_error", "z_error", "ascc")
+SHORT = {"yolo_box": "YG", "normal_error": "NE", "z_error": "ZE", "ascc": "ASCC"}
+
+
+@dataclass(frozen=True)
+class Trial:
+    size: str
+    orientation_deg: float
+    tilt_deg: float
+    random: bool
+    seed: int
+    repeat: int = 0
+
+    @property
+    def scene_id(self):
+        kind = "rand" if self.random else f"o{int(self.orientation_deg):03d}_t{int(self.tilt_deg):02d}"
+        return f"{self.size}_{kind}_s{self.seed:06d}"
+
+    def as_dict(self):
+        return asdict(self)
+
+
+def trial_seed(base_seed, repeat, size_index, cell_index, k):
+    """Distinct, reproducible seed per scene (no two scenes share one)."""
+    return base_seed + 100000 * repeat + 10000 * size_index + 100 * cell_index + k
+
+
+def paper_grid(base_seed=0, repeats=1, trials_per_cell=3, random_trials=10, sizes=SIZES):
+    """All scenes of the protocol, `repeats` times over with fresh seeds."""
+    trials = []
+    for r in range(repeats):
+        for si, size in enumerate(sizes):
+            cell = 0
+            for tilt in TILTS_DEG:
+                for orientation in ORIENTATIONS_DEG:
+                    for k in range(trials_per_cell):
+                        trials.append(Trial(size, orientation, tilt, False, trial_seed(base_seed, r, si, cell, k), r))
+                    cell += 1
+            for k in range(random_trials):
+                # Random orientation and 5-30 deg tilt come from bag_sim's stones support.
+                trials.append(Trial(size, 0.0, 0.0, True, trial_seed(base_seed, r, si, 99, k), r))
+    return trials
+
+
+def quick_grid(base_seed=0):
+    """A reduced grid for quick checks: every tilt once per size at orientation 0/180, 2 random."""
+    trials = []
+    for si, size in enumerate(SIZES):
+        for ci, tilt in enumerate(TILTS_DEG):
+            trials.append(Trial(size, 180.0 if ci % 2 else 0.0, tilt, False, trial_seed(base_seed, 0, si, ci, 0)))
+        for k in range(2):
+            trials.append(Trial(size, 0.0, 0.0, True, trial_seed(base_seed, 0, si, 99, k)))
+    return trials
+
+
+def scene_spec(trial, colour="red"):
+    """bag_sim scene spec of a trial (bag_sim draws placement, bumps, melt time from the seed)."""
+    from bag_sim.scene import random_spec
+    return random_spec(trial.seed, size=trial.size, tilt_deg=trial.tilt_deg,
+                       orientation_deg=trial.orientation_deg, colour=colour, random_tilt=trial.random)

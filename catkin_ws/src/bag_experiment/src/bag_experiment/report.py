@@ -1,0 +1,135 @@
+"""Reports of an experiment from its trials.csv: Table 2 layout with Wilson intervals,
+the paper's table beside it, Fig. 11 (success by strategy and bag size), failure causes."""
+import csv
+from collections import Counter, defaultdict
+from pathlib import Path
+
+from .grid import SHORT, SIZES, TILTS_DEG
+from .paper import COLUMNS, TABLE2
+from .stats import rate_text, wilson_interval
+
+FIELDS = ["strategy", "size", "orientation_deg", "tilt_deg", "random", "seed", "repeat", "scene_id",
+          "success", "cause", "detail", "x", "y", "z", "qx", "qy", "qz", "qw",
+          "perception_latency_ms", "cycle_time_s", "attempts"]
+
+
+def write_trials(path, rows):
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=FIELDS)
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: row.get(k, "") for k in FIELDS})
+
+
+def read_trials(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        r["success"] = r["success"] in ("True", "true", "1")
+        r["random"] = r["random"] in ("True", "true", "1")
+    return rows
+
+
+def column_of(row):
+    return ("random" if row["random"] else str(int(float(row["tilt_deg"]))), row["size"])
+
+
+def tally(rows):
+    """{strategy: {column: (successes, n)}} plus per-strategy totals and per-size totals."""
+    cells = defaultdict(lambda: defaultdict(lambda: [0, 0]))
+    for r in rows:
+        for key in (column_of(r), ("all", r["size"]), ("all", "all")):
+            c = cells[r["strategy"]][key]
+            c[0] += int(r["success"])
+            c[1] += 1
+    return cells
+
+
+def strategies_in(rows):
+    order = list(SHORT) + sorted({r["strategy"] for r in rows} - set(SHORT))
+    present = {r["strategy"] for r in rows}
+    return [s for s in order if s in present]
+
+
+def table2_markdown(rows):
+    cells = tally(rows)
+    head = [f"{t}° {s[0].upper()}" for t, s in COLUMNS[:8]] + ["random S", "random B", "average"]
+    lines = ["| method | " + " | ".join(head) + " |", "|---|" + "---:|" * len(head)]
+    for s in strategies_in(rows):
+        vals = [rate_text(*cells[s][c]) for c in COLUMNS] + [rate_text(*cells[s][("all", "all")])]
+        lines.append(f"| {SHORT.get(s, s)} (ours) | " + " | ".join(vals) + " |")
+        if s in TABLE2:
+            lines.append(f"| {SHORT[s]} (paper) | " + " | ".join(f"{v:.1f}" for v in TABLE2[s]) + " |")
+    return "\n".join(lines)
+
+
+def causes_markdown(rows):
+    by_strategy = defaultdict(Counter)
+    for r in rows:
+        if not r["success"]:
+            by_strategy[r["strategy"]][r["cause"] or "unknown"] += 1
+    causes = sorted({c for counter in by_strategy.values() for c in counter})
+    lines = ["| method | trials | failures | " + " | ".join(causes) + " |",
+             "|---|---:|---:|" + "---:|" * len(causes)]
+    totals = Counter(r["strategy"] for r in rows)
+    for s in strategies_in(rows):
+        counter = by_strategy[s]
+        lines.append(f"| {SHORT.get(s, s)} | {totals[s]} | {sum(counter.values())} | " +
+                     " | ".join(str(counter.get(c, 0)) for c in causes) + " |")
+    return "\n".join(lines)
+
+
+def timing_markdown(rows):
+    import numpy as np
+    lines = ["| method | perception latency median (ms) | p90 (ms) | pick cycle median (sim s) |",
+             "|---|---:|---:|---:|"]
+    for s in strategies_in(rows):
+        lat = [float(r["perception_latency_ms"]) for r in rows if r["strategy"] == s and r["perception_latency_ms"] not in ("", None)]
+        cyc = [float(r["cycle_time_s"]) for r in rows if r["strategy"] == s and r["success"] and r["cycle_time_s"] not in ("", None)]
+        lines.append(f"| {SHORT.get(s, s)} | {np.median(lat) if lat else float('nan'):.0f} | "
+                     f"{np.percentile(lat, 90) if lat else float('nan'):.0f} | {np.median(cyc) if cyc else float('nan'):.1f} |")
+    return "\n".join(lines)
+
+
+def fig11(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    cells = tally(rows)
+    strategies = strategies_in(rows)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    width = 0.38
+    for i, size in enumerate(SIZES):
+        rates, err_lo, err_hi = [], [], []
+        for s in strategies:
+            k, n = cells[s][("all", size)]
+            lo, hi = wilson_interval(k, n)
+            p = k / n if n else 0.0
+            rates.append(100 * p)
+            err_lo.append(100 * (p - lo))
+            err_hi.append(100 * (hi - p))
+        x = np.arange(len(strategies)) + (i - 0.5) * width
+        ax.bar(x, rates, width, yerr=[err_lo, err_hi], capsize=3, label=f"{size} bag")
+    ax.set_xticks(np.arange(len(strategies)))
+    ax.set_xticklabels([SHORT.get(s, s) for s in strategies])
+    ax.set_ylabel("success rate (%)")
+    ax.set_ylim(0, 105)
+    ax.set_title("Success by strategy and bag size (95 % Wilson intervals)")
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def write_reports(trials_csv, out_dir, title="Experiment"):
+    rows = read_trials(trials_csv)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    table = table2_markdown(rows)
+    (out / "table2.md").write_text(
+        f"# {title}: success rates (%) [95 % Wilson interval]\n\n{len(rows)} trials.\n\n{table}\n")
+    (out / "causes.md").write_text(f"# {title}: failure causes per strategy\n\n{causes_markdown(rows)}\n")
+    (out / "timing.md").write_text(f"# {title}: latency and cycle time\n\n{timing_markdown(rows)}\n")
+    fig11(rows, out / "fig11.png")
+    return table

@@ -1,0 +1,190 @@
+"""The trial driver: plays the camera (bag_sim frames on realsense-ros topics, or
+`rosbag play` of recorded scenes) and the task sequencer (wait for each strategy's
+grasp pose, ask the controller to pick it). Perception, detector, controller and oracle
+are the real nodes, connected by ROS topics and services; nothing here grasps."""
+import json
+import struct
+import subprocess
+import threading
+import time
+
+import rospy
+import tf2_ros
+from bag_msgs.msg import GraspCandidates, SceneTruth
+from bag_msgs.srv import CheckGrasp, CheckGraspRequest, Pick
+from geometry_msgs.msg import PoseStamped
+from sensor_msgs.msg import CameraInfo, Image, PointCloud2
+
+from bag_sim import ros_io
+from bag_sim.camera import d435, render
+from bag_sim.scene import build_scene
+
+from .grid import scene_spec
+
+TRUTH_TOPIC = "/scene_truth"
+
+
+class StrategyListener:
+    """Poses and candidates of one Grasp nodelet, keyed by the cloud's stamp."""
+
+    def __init__(self, strategy, node):
+        self.strategy, self.node = strategy, node
+        self.poses, self.candidates, self.arrival = {}, {}, {}
+        self.lock = threading.Lock()
+        rospy.Subscriber(f"/{node}/grasp_pose", PoseStamped, self._on_pose, queue_size=10)
+        rospy.Subscriber(f"/{node}/candidates", GraspCandidates, self._on_candidates, queue_size=10)
+
+    def _on_pose(self, msg):
+        with self.lock:
+            key = msg.header.stamp.to_nsec()
+            self.poses[key], self.arrival[key] = msg, time.monotonic()
+
+    def _on_candidates(self, msg):
+        with self.lock:
+            self.candidates[msg.header.stamp.to_nsec()] = msg
+
+    def get(self, key):
+        with self.lock:
+            return self.poses.get(key), self.candidates.get(key), self.arrival.get(key)
+
+    def forget_before(self, key):
+        with self.lock:
+            for d in (self.poses, self.candidates, self.arrival):
+                for k in [k for k in d if k < key]:
+                    del d[k]
+
+
+class TrialDriver:
+    def __init__(self, strategies, pick_service="/ur5/pick", oracle_service="/check_grasp", pose_timeout=10.0,
+                 width=848, height=480):
+        """strategies: {strategy name: Grasp nodelet name}."""
+        self.listeners = {s: StrategyListener(s, n) for s, n in strategies.items()}
+        self.pose_timeout = pose_timeout
+        self.cam = d435(width, height)
+        self.pubs = {topic: rospy.Publisher(topic, PointCloud2 if topic == ros_io.TOPICS["points"] else
+                                            (Image if "image" in topic else CameraInfo),
+                                            queue_size=2)
+                     for topic in (ros_io.TOPICS["color"], ros_io.TOPICS["info"], ros_io.TOPICS["points"],
+                                   ros_io.TOPICS["depth"], ros_io.TOPICS["depth_info"])}
+        self.truth_pub = rospy.Publisher(TRUTH_TOPIC, SceneTruth, queue_size=1, latch=True)
+        self.static_tf = tf2_ros.StaticTransformBroadcaster()
+        self.static_tf.sendTransform(ros_io.tf_static_msg(self.cam, rospy.Time.now().to_sec()).transforms)
+        self.cloud_arrival = {}
+        # AnyMsg: note when each cloud arrives without paying for deserializing 6 MB.
+        rospy.Subscriber(ros_io.TOPICS["points"], rospy.AnyMsg, self._on_cloud, queue_size=4, buff_size=2 ** 25)
+        rospy.wait_for_service(pick_service, timeout=60.0)
+        rospy.wait_for_service(oracle_service, timeout=60.0)
+        self.pick = rospy.ServiceProxy(pick_service, Pick)
+        self.oracle = rospy.ServiceProxy(oracle_service, CheckGrasp)
+
+    def _on_cloud(self, msg):
+        # Serialized Header: uint32 seq, uint32 secs, uint32 nsecs.
+        _, secs, nsecs = struct.unpack_from("<III", msg._buff, 0)
+        self.cloud_arrival[secs * 10 ** 9 + nsecs] = time.monotonic()
+
+    def wait_for_oracle_scene(self, scene_id, timeout=30.0):
+        """The oracle rebuilds meshes from the truth message (seconds on its first one);
+        a pick must not reach it before. A probe far above the table asks nothing of the
+        bag and fails only while the scene is unknown."""
+        probe = CheckGraspRequest(scene_id=scene_id, push_depth=0.0, transport_time=0.0)
+        probe.cup_center.z, probe.approach.z = 5.0, 1.0
+        deadline = time.monotonic() + timeout
+        while not rospy.is_shutdown():
+            try:
+                self.oracle(probe)
+                return
+            except rospy.ServiceException:
+                if time.monotonic() > deadline:
+                    raise RuntimeError(f"oracle never learned scene {scene_id}")
+                time.sleep(0.05)
+
+    def wait_for_subscribers(self, timeout=60.0):
+        """The camera topics need their consumers before the first frame is worth sending."""
+        deadline = time.monotonic() + timeout
+        points = self.pubs[ros_io.TOPICS["points"]]
+        color = self.pubs[ros_io.TOPICS["color"]]
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            if points.get_num_connections() >= 2 and color.get_num_connections() >= 1:
+                return True
+            time.sleep(0.2)
+        return False
+
+    # -- one scene --------------------------------------------------------------
+    def publish_scene(self, scene_id, scene, frame):
+        self.truth_pub.publish(ros_io.truth_msg(scene, scene_id, rospy.Time.now().to_sec()))
+        self.wait_for_oracle_scene(scene_id)
+        stamp = rospy.Time.now()
+        msgs = ros_io.frame_msgs(frame, stamp.to_sec())
+        t_sent = time.monotonic()
+        for topic, msg in msgs.items():
+            self.pubs[topic].publish(msg)
+        return stamp.to_nsec(), t_sent
+
+    def collect_poses(self, keys, t_sent, use_arrival=False):
+        """Waits until every strategy answered one of the frame stamps `keys` (or timeout).
+        Returns {strategy: (pose, candidates, latency_ms)} with None for no answer.
+        Latency runs from t_sent (just before this driver published the frame), or for
+        replayed bags from the frame's arrival here (rosbag play sends it)."""
+        deadline = time.monotonic() + self.pose_timeout
+        results = {}
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            for s, listener in self.listeners.items():
+                if s in results:
+                    continue
+                for key in keys:
+                    pose, cands, arrival = listener.get(key)
+                    if pose is not None:
+                        sent = self.cloud_arrival.get(key, t_sent) if use_arrival else t_sent
+                        results[s] = (pose, cands, 1000.0 * (arrival - sent))
+                        break
+            if len(results) == len(self.listeners):
+                break
+            time.sleep(0.01)
+        return {s: results.get(s) for s in self.listeners}
+
+    def pick_each(self, answers, row_base):
+        rows = []
+        for strategy, answer in answers.items():
+            row = dict(row_base, strategy=strategy)
+            if answer is None:
+                row.update(success=False, cause="no_grasp", detail="no grasp pose from perception in time",
+                           attempts=0)
+            else:
+                pose, _, latency = answer
+                result = self.pick(grasp=pose, fallbacks=[]).result
+                p, q = pose.pose.position, pose.pose.orientation
+                row.update(success=result.success, cause=result.cause, detail=result.detail,
+                           x=p.x, y=p.y, z=p.z, qx=q.x, qy=q.y, qz=q.z, qw=q.w,
+                           perception_latency_ms=round(latency, 1), cycle_time_s=round(result.cycle_time, 2),
+                           attempts=result.attempts)
+            rows.append(row)
+        return rows
+
+    def run_trial(self, trial):
+        spec = scene_spec(trial)
+        scene = build_scene(spec)
+        frame = render(scene, self.cam, seed=trial.seed)
+        key, t_sent = self.publish_scene(trial.scene_id, scene, frame)
+        answers = self.collect_poses([key], t_sent)
+        for listener in self.listeners.values():
+            listener.forget_before(key)
+        rows = self.pick_each(answers, dict(trial.as_dict(), scene_id=trial.scene_id))
+        return rows, dict(frame=frame, scene=scene, answers=answers)
+
+    def run_rosbag(self, bag_path, rosbag_args=()):
+        """Replays one recorded scene with `rosbag play` and picks it with every strategy."""
+        import rosbag
+        with rosbag.Bag(bag_path) as bag:
+            keys = [m.header.stamp.to_nsec() for _, m, _ in bag.read_messages(topics=[ros_io.TOPICS["points"]])]
+            truth = next(m for _, m, _ in bag.read_messages(topics=[ros_io.TOPICS["truth"]]))
+            colour = {m.header.stamp.to_nsec(): m for _, m, _ in bag.read_messages(topics=[ros_io.TOPICS["color"]])}
+        t_sent = time.monotonic()
+        # -d: rosbag play advertises anew each time; give subscribers time to connect.
+        subprocess.run(["rosbag", "play", "-q", "-d", "1.5", bag_path, f"{ros_io.TOPICS['truth']}:={TRUTH_TOPIC}",
+                        *rosbag_args], check=True)
+        self.wait_for_oracle_scene(truth.scene_id)
+        answers = self.collect_poses(keys, t_sent, use_arrival=True)
+        spec = json.loads(truth.spec_json)
+        row_base = dict(scene_id=truth.scene_id, seed=spec.get("seed", ""), bag=bag_path)
+        rows = self.pick_each(answers, row_base)
+        return rows, dict(scene=build_scene(spec), colour=colour, answers=answers, camera=self.cam)

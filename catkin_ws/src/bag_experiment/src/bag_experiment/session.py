@@ -1,0 +1,97 @@
+"""Starts the system exactly as the README's rosrun session does (roscore, then one
+`rosrun` per node, no roslaunch), and stops every process it started."""
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+STRATEGY_NODES = {"yolo_box": "grasp_yg", "normal_error": "grasp_ne", "z_error": "grasp_ze", "ascc": "grasp_ascc"}
+
+
+def session_commands(strategies, time_scale):
+    """(name, argv) of every node, in start order. The same lines are in the README."""
+    cmds = [
+        ("oracle", ["rosrun", "bag_sim", "oracle_node"]),
+        ("perception_manager", ["rosrun", "nodelet", "nodelet", "manager", "__name:=perception_manager"]),
+        ("preprocess", ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Preprocess", "perception_manager",
+                        "__name:=preprocess"]),
+    ]
+    for strategy in strategies:
+        node = STRATEGY_NODES.get(strategy, f"grasp_{strategy}")
+        cmds.append((node, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Grasp", "perception_manager",
+                            f"__name:={node}", f"_strategy:={strategy}"]))
+    if "yolo_box" in strategies:
+        cmds.append(("detector", ["rosrun", "bag_detector_py", "detector_node", "__ns:=bag_detector",
+                                  "camera/color/image_raw:=/camera/color/image_raw"]))
+    cmds.append(("controller", ["rosrun", "ur5_suction_control", "controller_node", "__ns:=ur5", "_backend:=sim",
+                                f"_time_scale:={time_scale}", "_oracle_service:=/check_grasp",
+                                "_oracle_timeout:=30.0"]))
+    return cmds
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Session:
+    def __init__(self, log_dir, strategies, time_scale=20.0):
+        self.log_dir = Path(log_dir)
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        self.strategies, self.time_scale = strategies, time_scale
+        self.procs = []
+
+    def _spawn(self, name, argv):
+        log = open(self.log_dir / f"{name}.log", "w")
+        proc = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        self.procs.append((name, proc, log))
+        return proc
+
+    def start(self):
+        port = free_port()
+        os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
+        os.environ["ROS_HOME"] = str(self.log_dir)
+        # Python nodes run `env python3`: the interpreter running this (the venv, which
+        # sees Debian's rospy through --system-site-packages) must come first on PATH.
+        os.environ["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), "/usr/bin", os.environ["PATH"]])
+        self._spawn("roscore", ["roscore", "-p", str(port)])
+        self._wait_for_master()
+        for name, argv in session_commands(self.strategies, self.time_scale):
+            self._spawn(name, argv)
+        return self
+
+    def _wait_for_master(self, timeout=30.0):
+        import rosgraph
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if rosgraph.is_master_online():
+                return
+            time.sleep(0.2)
+        raise RuntimeError("roscore did not come up; see " + str(self.log_dir / "roscore.log"))
+
+    def dead_nodes(self):
+        return [name for name, proc, _ in self.procs if proc.poll() is not None]
+
+    def stop(self):
+        for name, proc, log in reversed(self.procs):
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGINT)
+        deadline = time.monotonic() + 10.0
+        for name, proc, log in reversed(self.procs):
+            try:
+                proc.wait(timeout=max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+            log.close()
+        self.procs = []
+
+    def __enter__(self):
+        return self.start()
+
+    def __exit__(self, *exc):
+        self.stop()
