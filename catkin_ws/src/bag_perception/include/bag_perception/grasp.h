@@ -24,6 +24,11 @@ std::string validate(const GraspConfig& config);
 struct GraspResult {
   std::vector<GraspCandidate> candidates;  // best first
   std::vector<SealAwareTerms> seal_terms;  // seal_aware only: the reasons, same order
+  // seal_aware only: the cluster it worked on (after support removal) and what it did.
+  Cloud::Ptr seal_body_cloud;
+  bool seal_support_removed = false;
+  int seal_evaluated = 0;
+  Eigen::Vector3f seal_centre_of_mass = Eigen::Vector3f::Zero();
   StageTimings timings;
 };
 

@@ -29,11 +29,12 @@ struct SealAwareConfig {
   // Rim projection: angular bins and half width (m) of the rim annulus.
   int rim_bins = 24;
   double rim_band = 0.004;
-  // Hard seal limits: fraction of rim bins with a point, largest rim point distance
-  // from the rim's least-squares plane (m, the lip's compliance), highest interior point
-  // above that plane (m), fraction of empty interior cells (holes).
+  // Hard seal limits: fraction of rim bins with a point, RMS of the rim points about
+  // their least-squares plane (m; the lip conforms to ~2.5 mm, and the RMS rather than the
+  // maximum keeps single noisy D435 points from deciding), highest interior point above
+  // that plane (m), fraction of empty interior cells (holes).
   double min_rim_coverage = 0.9;
-  double max_rim_deviation = 0.0025;
+  double max_rim_rms = 0.0015;
   double max_interior_rise = 0.005;
   double max_hole_fraction = 0.2;
   // Largest angle (rad) between the rim plane's normal and the table normal.

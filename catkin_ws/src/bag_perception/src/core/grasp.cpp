@@ -28,6 +28,10 @@ GraspResult computeCloudGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMode
     result.candidates = std::move(seal.candidates);
     result.seal_terms = std::move(seal.terms);
     result.timings = std::move(seal.timings);
+    result.seal_body_cloud = seal.body_cloud;
+    result.seal_support_removed = seal.support_removed;
+    result.seal_evaluated = seal.evaluated;
+    result.seal_centre_of_mass = seal.centre_of_mass;
     return result;
   }
   StageTimer timer(&result.timings);

@@ -25,7 +25,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 bool isFinite(const Point& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
 // 1D squared Euclidean distance transform (Felzenszwalb & Huttenlocher 2012) of f.
-// Every f must be finite (inside cells carry a large value).
+// Every f must be finite (inside cells carry a value above any squared distance).
 void squaredDistance1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v,
                        std::vector<float>& z) {
   const int n = static_cast<int>(f.size());
@@ -109,6 +109,37 @@ std::vector<unsigned char> close3x3(const std::vector<unsigned char>& m, int w, 
     return out;
   };
   return pass(pass(m, true), false);
+}
+
+// Sets the outside cells not connected to the grid border (enclosed holes) to inside;
+// with `seen`, only those cells where seen is 0.
+std::vector<unsigned char> fillEnclosed(std::vector<unsigned char> m, int w, int h,
+                                        const std::vector<unsigned char>* seen) {
+  std::vector<unsigned char> outside(m.size(), 0);
+  std::vector<int> stack;
+  for (int x = 0; x < w; ++x) {
+    stack.push_back(x);
+    stack.push_back((h - 1) * w + x);
+  }
+  for (int y = 0; y < h; ++y) {
+    stack.push_back(y * w);
+    stack.push_back(y * w + w - 1);
+  }
+  while (!stack.empty()) {
+    const int c = stack.back();
+    stack.pop_back();
+    if (m[c] || outside[c]) continue;
+    outside[c] = 1;
+    const int x = c % w, y = c / w;
+    if (x > 0) stack.push_back(c - 1);
+    if (x + 1 < w) stack.push_back(c + 1);
+    if (y > 0) stack.push_back(c - w);
+    if (y + 1 < h) stack.push_back(c + w);
+  }
+  for (std::size_t c = 0; c < m.size(); ++c) {
+    if (!m[c] && !outside[c] && (seen == nullptr || !(*seen)[c])) m[c] = 1;
+  }
+  return m;
 }
 
 // Removes a support plane (tilting platform) that the preprocessing left in the cluster:
@@ -247,8 +278,12 @@ PlaneGrid buildGrid(const Cloud& cloud, const PlaneModel& table, const Eigen::Ve
     occupied[c] = 1;
     if (heights[i] >= body_floor) body[c] = 1;
   }
-  occupied = close3x3(occupied, g.width, g.height);
-  body = close3x3(body, g.width, g.height);
+  // Cells without depth (specular highlights, dropouts) enclosed by the bag belong to the
+  // outline; they count against the seal through the rim projection's holes instead.
+  const std::vector<unsigned char> seen = occupied;
+  occupied = fillEnclosed(close3x3(occupied, g.width, g.height), g.width, g.height, nullptr);
+  // The body mask only gains enclosed cells that had no points (unseen), never low ones.
+  body = fillEnclosed(close3x3(body, g.width, g.height), g.width, g.height, &seen);
   for (int c = 0; c < cells; ++c) body[c] = body[c] && occupied[c];
   auto toMetres = [&](const std::vector<unsigned char>& mask) {
     std::vector<float> d = distanceToOutside(mask, g.width, g.height);
@@ -288,8 +323,8 @@ std::string validate(const SealAwareConfig& c) {
     err << "seal_rim_band must be in (0, seal_cup_radius) m, got " << c.rim_band;
   else if (!(c.min_rim_coverage >= 0.0 && c.min_rim_coverage <= 1.0))
     err << "seal_min_rim_coverage must be in [0, 1], got " << c.min_rim_coverage;
-  else if (!(c.max_rim_deviation > 0.0))
-    err << "seal_max_rim_deviation must be > 0 m, got " << c.max_rim_deviation;
+  else if (!(c.max_rim_rms > 0.0))
+    err << "seal_max_rim_rms must be > 0 m, got " << c.max_rim_rms;
   else if (!(c.max_interior_rise > 0.0))
     err << "seal_max_interior_rise must be > 0 m, got " << c.max_interior_rise;
   else if (!(c.max_hole_fraction >= 0.0 && c.max_hole_fraction <= 1.0))
@@ -315,8 +350,11 @@ std::vector<float> distanceToOutside(const std::vector<unsigned char>& mask, int
   // Pad by one outside cell so the grid border counts as outside.
   const int w = width + 2, h = height + 2;
   std::vector<float> grid(static_cast<std::size_t>(w) * h, 0.0f);
+  // "Infinite" inside value: larger than any squared distance, small enough that sums
+  // of it with squared indices stay exact in float (grids are capped at 1000x1000).
+  const float big = static_cast<float>(w) * w + static_cast<float>(h) * h + 1.0f;
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) grid[(y + 1) * w + x + 1] = mask[y * width + x] ? 1e12f : 0.0f;
+    for (int x = 0; x < width; ++x) grid[(y + 1) * w + x + 1] = mask[y * width + x] ? big : 0.0f;
   std::vector<float> f, d, z;
   std::vector<int> v;
   for (int x = 0; x < w; ++x) {
@@ -509,17 +547,17 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
         why.push_back("sparse: " + std::to_string(neighbours) + " points under the cup <= min_neighbours");
       if (t.rim_coverage < config.min_rim_coverage)
         why.push_back("rim_coverage " + pct(t.rim_coverage) + " < " + pct(static_cast<float>(config.min_rim_coverage)));
-      if (!(t.rim_max_deviation <= config.max_rim_deviation))
-        why.push_back("rim_planarity: a rim point " + mm(t.rim_max_deviation) + " off the rim plane > " +
-                      mm(static_cast<float>(config.max_rim_deviation)));
+      if (!(t.rim_rms <= config.max_rim_rms))
+        why.push_back("rim_planarity: rim points " + mm(t.rim_rms) + " RMS (max " + mm(t.rim_max_deviation) +
+                      ") off the rim plane > " + mm(static_cast<float>(config.max_rim_rms)));
       if (t.interior_rise > config.max_interior_rise)
         why.push_back("interior_bump " + mm(t.interior_rise) + " above the rim plane");
       if (t.hole_fraction > config.max_hole_fraction)
         why.push_back("holes: " + pct(t.hole_fraction) + " of the interior has no points");
       if (t.approach_angle > config.max_approach_angle)
         why.push_back("approach_angle " + deg(t.approach_angle) + " > " + deg(static_cast<float>(config.max_approach_angle)));
-      const float rms = std::isfinite(t.rim_rms) ? t.rim_rms : static_cast<float>(config.max_rim_deviation) * 4.0f;
-      t.seal_cost = rms / static_cast<float>(config.max_rim_deviation) + (1.0f - t.rim_coverage) + t.hole_fraction;
+      const float rms = std::isfinite(t.rim_rms) ? t.rim_rms : static_cast<float>(config.max_rim_rms) * 4.0f;
+      t.seal_cost = rms / static_cast<float>(config.max_rim_rms) + (1.0f - t.rim_coverage) + t.hole_fraction;
       t.angle_cost = t.approach_angle / static_cast<float>(config.max_approach_angle);
       candidates.emplace_back();
       candidates.back().normal = approach;

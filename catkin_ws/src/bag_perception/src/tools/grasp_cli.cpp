@@ -112,6 +112,14 @@ nlohmann::json run(const Options& opt, const bp::PipelineConfig& config) {
       out["seal_aware"] = nlohmann::json::array();
       for (const auto& t : grasp.seal_terms) out["seal_aware"].push_back(bp::toJson(t));
       out["grasp_terms"] = bp::toJson(grasp.seal_terms.front());
+      const Eigen::Vector3f& com = grasp.seal_centre_of_mass;
+      if (!opt.save_bag_path.empty()) {
+        pcl::io::savePCDFileBinary(opt.save_bag_path + ".seal_body.pcd", *grasp.seal_body_cloud);
+      }
+      out["seal_info"] = {{"support_removed", grasp.seal_support_removed},
+                          {"body_points", grasp.seal_body_cloud->size()},
+                          {"evaluated", grasp.seal_evaluated},
+                          {"centre_of_mass", {com.x(), com.y(), com.z()}}};
     }
     timings = pre.timings;
     timings.insert(timings.end(), grasp.timings.begin(), grasp.timings.end());
