@@ -1,11 +1,15 @@
 // bag_perception/Grasp: one of the paper's strategies on the preprocessed bag cloud
 // (normal_error, z_error, ascc) or on the organized cloud and a detector box
-// (yolo_box); publishes ranked candidates and the best tool pose in target_frame.
+// (yolo_box), or seal_aware (issue 7: bag cloud, optionally with the detector's box);
+// publishes ranked candidates and the best tool pose in target_frame.
+#include <deque>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 
 #include <bag_msgs/BoundingBoxes.h>
 #include <bag_msgs/PlaneCoefficients.h>
+#include <bag_msgs/SealAwareCandidates.h>
 #include <message_filters/subscriber.h>
 #include <message_filters/sync_policies/approximate_time.h>
 #include <message_filters/sync_policies/exact_time.h>
@@ -46,6 +50,9 @@ class GraspNodelet : public nodelet::Nodelet {
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     candidates_pub_ = pnh.advertise<bag_msgs::GraspCandidates>("candidates", 1);
     pose_pub_ = pnh.advertise<geometry_msgs::PoseStamped>("grasp_pose", 1);
+    if (config_.grasp.strategy == Strategy::kSealAware) {
+      seal_pub_ = pnh.advertise<bag_msgs::SealAwareCandidates>("seal_terms", 1);
+    }
 
     cloud_sub_.subscribe(nh, config_.grasp.strategy == Strategy::kYoloBox ? "camera/depth/color/points"
                                                                           : "preprocess/bag_cloud", 2);
@@ -56,6 +63,16 @@ class GraspNodelet : public nodelet::Nodelet {
       box_sync_->registerCallback(&GraspNodelet::onCloudAndBoxes, this);
       NODELET_INFO_STREAM("yolo_box on " << cloud_sub_.getTopic() << " + " << boxes_sub_.getTopic());
     } else {
+      if (config_.grasp.strategy == Strategy::kSealAware && use_detector_) {
+        // The box comes with the organized cloud it was seen in; the bag cloud of the same
+        // stamp (Preprocess copies the input header) picks it up from this cache.
+        organized_sub_.subscribe(nh, "camera/depth/color/points", 2);
+        boxes_sub_.subscribe(nh, "bag_detector/bounding_boxes", 2);
+        box_sync_ = std::make_unique<CloudBoxSync>(
+            message_filters::sync_policies::ApproximateTime<Cloud2, Boxes>(sync_queue_size_), organized_sub_,
+            boxes_sub_);
+        box_sync_->registerCallback(&GraspNodelet::onBoxPrior, this);
+      }
       table_sub_.subscribe(nh, "preprocess/table", 2);
       plane_sync_ = std::make_unique<CloudPlaneSync>(
           message_filters::sync_policies::ExactTime<Cloud2, Plane>(sync_queue_size_), cloud_sub_, table_sub_);
@@ -68,7 +85,8 @@ class GraspNodelet : public nodelet::Nodelet {
   std::string readConfig(const ros::NodeHandle& pnh) {
     const std::string strategy = readString(pnh, "strategy", "normal_error");
     if (!parseStrategy(strategy, &config_.grasp.strategy)) {
-      return "parameter " + pnh.resolveName("strategy") + " must be normal_error | z_error | ascc | yolo_box, got '" +
+      return "parameter " + pnh.resolveName("strategy") +
+             " must be normal_error | z_error | ascc | yolo_box | seal_aware, got '" +
              strategy + "'";
     }
     target_frame_ = readString(pnh, "target_frame", "base_link");
@@ -78,6 +96,7 @@ class GraspNodelet : public nodelet::Nodelet {
     if (!problem.empty()) return problem;
     pnh.param("sync_queue_size", sync_queue_size_, sync_queue_size_);
     if (sync_queue_size_ < 1) return "parameter " + pnh.resolveName("sync_queue_size") + " must be >= 1";
+    pnh.param("use_detector", use_detector_, use_detector_);
     return readParameters(pnh, graspParameters(), &config_);
   }
 
@@ -85,8 +104,23 @@ class GraspNodelet : public nodelet::Nodelet {
     const std::string bad = checkCloudMessage(*cloud_msg);
     if (!bad.empty()) return log_->error("malformed_cloud", bad + "; dropped");
     try {
-      const GraspResult result = computeCloudGrasps(toCloud(*cloud_msg), fromMsg(*table_msg), config_.grasp);
+      const BoxPrior* prior = nullptr;
+      BoxPrior found;
+      if (config_.grasp.strategy == Strategy::kSealAware && use_detector_) {
+        std::lock_guard<std::mutex> lock(prior_mutex_);
+        for (const auto& entry : priors_) {
+          if (entry.first == cloud_msg->header.stamp) {
+            found = entry.second;
+            prior = &found;
+          }
+        }
+        if (prior == nullptr) {
+          NODELET_INFO_THROTTLE(5.0, "seal_aware: no detector box for this frame; using the cloud alone");
+        }
+      }
+      const GraspResult result = computeCloudGrasps(toCloud(*cloud_msg), fromMsg(*table_msg), config_.grasp, prior);
       publish(result.candidates, cloud_msg->header);
+      if (config_.grasp.strategy == Strategy::kSealAware) publishTerms(result.seal_terms, cloud_msg->header);
     } catch (const PerceptionError& e) {
       log_->error(toString(e.code()), std::string(e.what()) + "; no pose published");
     }
@@ -115,6 +149,56 @@ class GraspNodelet : public nodelet::Nodelet {
     }
   }
 
+  // seal_aware + use_detector: the best box of a frame and the intrinsics fitted to its
+  // organized cloud, kept for the bag cloud of the same stamp.
+  void onBoxPrior(const Cloud2::ConstPtr& cloud_msg, const Boxes::ConstPtr& boxes_msg) {
+    const bag_msgs::BoundingBox* best = nullptr;
+    for (const auto& box : boxes_msg->bounding_boxes) {
+      if (box.probability >= min_box_probability_ && (best == nullptr || box.probability > best->probability)) {
+        best = &box;
+      }
+    }
+    if (best == nullptr) return;
+    const std::string bad = checkCloudMessage(*cloud_msg);
+    if (!bad.empty()) return log_->error("malformed_cloud", bad + "; box dropped");
+    try {
+      const PixelBox box{static_cast<int>(best->xmin), static_cast<int>(best->ymin), static_cast<int>(best->xmax),
+                         static_cast<int>(best->ymax)};
+      const BoxPrior prior = makeBoxPrior(*toCloud(*cloud_msg), box);
+      std::lock_guard<std::mutex> lock(prior_mutex_);
+      priors_.emplace_back(cloud_msg->header.stamp, prior);
+      while (priors_.size() > 5) priors_.pop_front();
+    } catch (const PerceptionError& e) {
+      log_->error(toString(e.code()), std::string(e.what()) + "; box dropped");
+    }
+  }
+
+  void publishTerms(const std::vector<SealAwareTerms>& terms, const std_msgs::Header& cloud_header) {
+    bag_msgs::SealAwareCandidates msg;
+    msg.header = cloud_header;
+    msg.header.frame_id = target_frame_;
+    for (const auto& t : terms) {
+      bag_msgs::SealAwareTerms m;
+      m.valid = t.valid;
+      m.reasons = t.reasons;
+      m.boundary_distance = t.boundary_distance;
+      m.body_distance = t.body_distance;
+      m.rim_coverage = t.rim_coverage;
+      m.rim_rms = t.rim_rms;
+      m.rim_max_deviation = t.rim_max_deviation;
+      m.hole_fraction = t.hole_fraction;
+      m.interior_rise = t.interior_rise;
+      m.approach_angle = t.approach_angle;
+      m.moment_arm = t.moment_arm;
+      m.seal_cost = t.seal_cost;
+      m.hold_cost = t.hold_cost;
+      m.angle_cost = t.angle_cost;
+      m.total = t.total;
+      msg.candidates.push_back(m);
+    }
+    seal_pub_.publish(msg);
+  }
+
   void publish(const std::vector<GraspCandidate>& candidates, const std_msgs::Header& cloud_header) {
     Eigen::Isometry3d target_from_cloud;
     try {
@@ -134,6 +218,11 @@ class GraspNodelet : public nodelet::Nodelet {
   double tf_timeout_ = 0.1;
   double min_box_probability_ = 0.25;
   int sync_queue_size_ = 10;
+  bool use_detector_ = false;
+  std::mutex prior_mutex_;
+  std::deque<std::pair<ros::Time, BoxPrior>> priors_;
+  message_filters::Subscriber<Cloud2> organized_sub_;
+  ros::Publisher seal_pub_;
   std::unique_ptr<CauseThrottledLog> log_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;

@@ -1,0 +1,17 @@
+# Why bag_perception's seal_aware strategy scored one candidate as it did (issue 7).
+# Same order as the GraspCandidates published beside it. SI units (m, rad).
+bool valid                  # every hard check passed
+string reasons              # "valid: ..." with the numbers, or "rejected: <check>: ..." per failed check
+float64 boundary_distance   # footprint centre to the projected outline
+float64 body_distance       # to the nearest low (seam flange / port) or outside cell
+float64 rim_coverage        # fraction of rim bins holding a point
+float64 rim_rms             # rim points about their least-squares plane
+float64 rim_max_deviation
+float64 hole_fraction       # empty interior cells of the footprint
+float64 interior_rise       # highest interior point above the rim plane
+float64 approach_angle      # rim-plane normal vs table normal
+float64 moment_arm          # horizontal distance to the estimated centre of mass
+float64 seal_cost
+float64 hold_cost
+float64 angle_cost
+float64 total               # = GraspCandidate.score (lower is better)
