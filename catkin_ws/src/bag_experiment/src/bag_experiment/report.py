@@ -1,6 +1,7 @@
 """Reports of an experiment from its trials.csv: Table 2 layout with Wilson intervals,
 the paper's table beside it, Fig. 11 (success by strategy and bag size), failure causes."""
 import csv
+import re
 from collections import Counter, defaultdict
 from pathlib import Path
 
@@ -9,8 +10,17 @@ from .paper import COLUMNS, TABLE2
 from .stats import rate_text, wilson_interval
 
 FIELDS = ["strategy", "size", "orientation_deg", "tilt_deg", "random", "seed", "repeat", "scene_id",
-          "success", "cause", "detail", "x", "y", "z", "qx", "qy", "qz", "qw",
+          "success", "cause", "oracle_cause", "detail", "x", "y", "z", "qx", "qy", "qz", "qw",
           "perception_latency_ms", "cycle_time_s", "attempts"]
+
+
+def oracle_cause(result):
+    """The simulator's physical cause behind a controller failure (the controller itself
+    only sees e.g. no_seal or seal_lost); the controller's cause when the oracle was not asked."""
+    if result.success:
+        return ""
+    found = re.search(r"\[oracle: .*?cause=([a-z_]+)", result.detail)
+    return found.group(1) if found else result.cause
 
 
 def write_trials(path, rows):
@@ -67,7 +77,7 @@ def causes_markdown(rows):
     by_strategy = defaultdict(Counter)
     for r in rows:
         if not r["success"]:
-            by_strategy[r["strategy"]][r["cause"] or "unknown"] += 1
+            by_strategy[r["strategy"]][r.get("oracle_cause") or r["cause"] or "unknown"] += 1
     causes = sorted({c for counter in by_strategy.values() for c in counter})
     lines = ["| method | trials | failures | " + " | ".join(causes) + " |",
              "|---|---:|---:|" + "---:|" * len(causes)]
@@ -129,7 +139,10 @@ def write_reports(trials_csv, out_dir, title="Experiment"):
     table = table2_markdown(rows)
     (out / "table2.md").write_text(
         f"# {title}: success rates (%) [95 % Wilson interval]\n\n{len(rows)} trials.\n\n{table}\n")
-    (out / "causes.md").write_text(f"# {title}: failure causes per strategy\n\n{causes_markdown(rows)}\n")
+    (out / "causes.md").write_text(
+        f"# {title}: failure causes per strategy\n\nPhysical cause from bag_sim's oracle (the controller "
+        f"itself reports no_seal / seal_lost); planning failures as the controller names them.\n\n"
+        f"{causes_markdown(rows)}\n")
     (out / "timing.md").write_text(f"# {title}: latency and cycle time\n\n{timing_markdown(rows)}\n")
     fig11(rows, out / "fig11.png")
     return table

@@ -3,7 +3,6 @@
 grasp pose, ask the controller to pick it). Perception, detector, controller and oracle
 are the real nodes, connected by ROS topics and services; nothing here grasps."""
 import json
-import struct
 import subprocess
 import threading
 import time
@@ -20,6 +19,7 @@ from bag_sim.camera import d435, render
 from bag_sim.scene import build_scene
 
 from .grid import scene_spec
+from .report import oracle_cause
 
 TRUTH_TOPIC = "/scene_truth"
 
@@ -69,18 +69,10 @@ class TrialDriver:
         self.truth_pub = rospy.Publisher(TRUTH_TOPIC, SceneTruth, queue_size=1, latch=True)
         self.static_tf = tf2_ros.StaticTransformBroadcaster()
         self.static_tf.sendTransform(ros_io.tf_static_msg(self.cam, rospy.Time.now().to_sec()).transforms)
-        self.cloud_arrival = {}
-        # AnyMsg: note when each cloud arrives without paying for deserializing 6 MB.
-        rospy.Subscriber(ros_io.TOPICS["points"], rospy.AnyMsg, self._on_cloud, queue_size=4, buff_size=2 ** 25)
         rospy.wait_for_service(pick_service, timeout=60.0)
         rospy.wait_for_service(oracle_service, timeout=60.0)
         self.pick = rospy.ServiceProxy(pick_service, Pick)
         self.oracle = rospy.ServiceProxy(oracle_service, CheckGrasp)
-
-    def _on_cloud(self, msg):
-        # Serialized Header: uint32 seq, uint32 secs, uint32 nsecs.
-        _, secs, nsecs = struct.unpack_from("<III", msg._buff, 0)
-        self.cloud_arrival[secs * 10 ** 9 + nsecs] = time.monotonic()
 
     def wait_for_oracle_scene(self, scene_id, timeout=30.0):
         """The oracle rebuilds meshes from the truth message (seconds on its first one);
@@ -104,7 +96,8 @@ class TrialDriver:
         points = self.pubs[ros_io.TOPICS["points"]]
         color = self.pubs[ros_io.TOPICS["color"]]
         while time.monotonic() < deadline and not rospy.is_shutdown():
-            if points.get_num_connections() >= 2 and color.get_num_connections() >= 1:
+            # One connection per subscribing process: the nodelet manager, the detector.
+            if points.get_num_connections() >= 1 and color.get_num_connections() >= 1:
                 return True
             time.sleep(0.2)
         return False
@@ -123,8 +116,8 @@ class TrialDriver:
     def collect_poses(self, keys, t_sent, use_arrival=False):
         """Waits until every strategy answered one of the frame stamps `keys` (or timeout).
         Returns {strategy: (pose, candidates, latency_ms)} with None for no answer.
-        Latency runs from t_sent (just before this driver published the frame), or for
-        replayed bags from the frame's arrival here (rosbag play sends it)."""
+        Latency runs from t_sent, just before this driver published the frame; for
+        replayed bags (rosbag play sends them) it is not known and left None."""
         deadline = time.monotonic() + self.pose_timeout
         results = {}
         while time.monotonic() < deadline and not rospy.is_shutdown():
@@ -134,8 +127,7 @@ class TrialDriver:
                 for key in keys:
                     pose, cands, arrival = listener.get(key)
                     if pose is not None:
-                        sent = self.cloud_arrival.get(key, t_sent) if use_arrival else t_sent
-                        results[s] = (pose, cands, 1000.0 * (arrival - sent))
+                        results[s] = (pose, cands, None if use_arrival else 1000.0 * (arrival - t_sent))
                         break
             if len(results) == len(self.listeners):
                 break
@@ -147,15 +139,17 @@ class TrialDriver:
         for strategy, answer in answers.items():
             row = dict(row_base, strategy=strategy)
             if answer is None:
-                row.update(success=False, cause="no_grasp", detail="no grasp pose from perception in time",
+                row.update(success=False, cause="no_grasp", oracle_cause="no_grasp",
+                           detail="no grasp pose from perception in time",
                            attempts=0)
             else:
                 pose, _, latency = answer
                 result = self.pick(grasp=pose, fallbacks=[]).result
                 p, q = pose.pose.position, pose.pose.orientation
                 row.update(success=result.success, cause=result.cause, detail=result.detail,
+                           oracle_cause=oracle_cause(result),
                            x=p.x, y=p.y, z=p.z, qx=q.x, qy=q.y, qz=q.z, qw=q.w,
-                           perception_latency_ms=round(latency, 1), cycle_time_s=round(result.cycle_time, 2),
+                           perception_latency_ms=None if latency is None else round(latency, 1), cycle_time_s=round(result.cycle_time, 2),
                            attempts=result.attempts)
             rows.append(row)
         return rows

@@ -1,0 +1,8 @@
+cmake_minimum_required(VERSION 3.10)
+project(bagpick_system_tests)
+find_package(catkin REQUIRED)
+catkin_package()
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(rostest/e2e_strategies.test)
+endif()

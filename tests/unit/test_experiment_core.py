@@ -1,0 +1,71 @@
+"""bag_experiment's ROS-free core: the protocol's trial counts, seeds, Wilson intervals,
+the Table 2 layout and the failure-cause breakdown."""
+from types import SimpleNamespace
+
+import pytest
+
+from bag_experiment.grid import PAPER_STRATEGIES, paper_grid, quick_grid
+from bag_experiment.report import causes_markdown, oracle_cause, table2_markdown, tally
+from bag_experiment.stats import wilson_interval
+
+
+def test_paper_protocol_counts():
+    scenes = paper_grid()
+    assert len(scenes) == 116                      # 58 per size
+    assert sum(t.size == "small" for t in scenes) == 58
+    assert sum(t.random for t in scenes) == 20     # 10 random per size
+    assert len(scenes) * len(PAPER_STRATEGIES) == 464
+    cell = [t for t in scenes if t.size == "big" and not t.random and t.tilt_deg == 20 and t.orientation_deg == 90]
+    assert len(cell) == 3
+
+
+def test_seeds_unique_and_repeatable():
+    scenes = paper_grid(repeats=3)
+    assert len({t.seed for t in scenes}) == len(scenes) == 348
+    assert paper_grid(base_seed=5) == paper_grid(base_seed=5)
+    assert {t.scene_id for t in quick_grid()} <= {t.scene_id for t in paper_grid()} | {t.scene_id for t in quick_grid()}
+
+
+def test_wilson_interval_known_values():
+    lo, hi = wilson_interval(10, 12)
+    assert lo == pytest.approx(0.5520, abs=1e-3) and hi == pytest.approx(0.9530, abs=1e-3)
+    assert wilson_interval(12, 12)[1] == 1.0 and wilson_interval(12, 12)[0] == pytest.approx(0.7575, abs=1e-3)
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+
+
+def rows():
+    out = []
+    for i in range(12):
+        out.append(dict(strategy="normal_error", size="small", tilt_deg="10", random=False, success=i < 9,
+                        cause="" if i < 9 else "no_seal", oracle_cause="" if i < 9 else ("edge" if i < 11 else "port")))
+    out.append(dict(strategy="normal_error", size="big", tilt_deg="0", random=True, success=True, cause="",
+                    oracle_cause=""))
+    return out
+
+
+def test_tally_and_table_layout():
+    cells = tally(rows())
+    assert cells["normal_error"][("10", "small")] == [9, 12]
+    assert cells["normal_error"][("random", "big")] == [1, 1]
+    assert cells["normal_error"][("all", "all")] == [10, 13]
+    table = table2_markdown(rows())
+    ours = next(l for l in table.splitlines() if l.startswith("| NE (ours)"))
+    paper = next(l for l in table.splitlines() if l.startswith("| NE (paper)"))
+    assert ours.split("|")[4].strip().startswith("75.0 [")   # 10° S column
+    assert paper.split("|")[4].strip() == "66.7"             # the paper's 10° S for NE
+
+
+def test_causes_use_the_physical_cause():
+    text = causes_markdown(rows())
+    line = next(l for l in text.splitlines() if l.startswith("| NE"))
+    header = text.splitlines()[0].split("|")
+    values = dict(zip([h.strip() for h in header], [v.strip() for v in line.split("|")]))
+    assert values["edge"] == "2" and values["port"] == "1" and values["failures"] == "3"
+
+
+def test_oracle_cause_parsing():
+    failed = SimpleNamespace(success=False, cause="no_seal",
+                             detail="step=seal: vacuum 0 Pa [oracle: sealed=false success=false cause=seam x]")
+    assert oracle_cause(failed) == "seam"
+    assert oracle_cause(SimpleNamespace(success=False, cause="unreachable", detail="no IK")) == "unreachable"
+    assert oracle_cause(SimpleNamespace(success=True, cause="", detail="")) == ""
