@@ -5,12 +5,22 @@ Serves check_grasp (bag_msgs/CheckGrasp) with rules on the cup centre (base_link
   y > 0.20            -> no seal ("edge")
   y < -0.15           -> seal, but lost 0.5 s after the lift starts ("melting")
   otherwise           -> seal at 52 kPa that holds.
+Every request's cup centre is echoed on fake_oracle/calls (geometry_msgs/PointStamped,
+base_link) so tests can check which grasps were tried, in which order.
 """
 import rospy
 from bag_msgs.srv import CheckGrasp, CheckGraspResponse
+from geometry_msgs.msg import PointStamped
+
+calls_pub = None
 
 
 def handle(req):
+    echo = PointStamped()
+    echo.header.stamp = rospy.Time.now()
+    echo.header.frame_id = "base_link"
+    echo.point = req.cup_center
+    calls_pub.publish(echo)
     y = req.cup_center.y
     r = CheckGraspResponse()
     if y > 0.20:
@@ -28,5 +38,6 @@ def handle(req):
 
 if __name__ == "__main__":
     rospy.init_node("fake_oracle")
+    calls_pub = rospy.Publisher("fake_oracle/calls", PointStamped, queue_size=100)
     rospy.Service("check_grasp", CheckGrasp, handle)
     rospy.spin()

@@ -10,8 +10,8 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from bag_msgs.msg import PickResult
-from bag_msgs.srv import Pick, PickRequest
-from geometry_msgs.msg import PoseStamped
+from bag_msgs.srv import Pick, PickRequest, PickRanked, PickRankedRequest
+from geometry_msgs.msg import PointStamped, PoseStamped
 from sensor_msgs.msg import JointState
 
 HOME = [2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0]
@@ -51,14 +51,23 @@ class ControllerSimTest(unittest.TestCase):
         rospy.Subscriber("joint_states", JointState, cls.on_js, queue_size=1000)
         rospy.Subscriber("pick_result", PickResult, cls.on_result, queue_size=10)
         cls.grasp_pub = rospy.Publisher("grasp_pose", PoseStamped, queue_size=10)
+        cls.oracle_calls = []
+        rospy.Subscriber("fake_oracle/calls", PointStamped, cls.on_oracle_call, queue_size=100)
         rospy.wait_for_service("pick", timeout=30.0)
         cls.pick = rospy.ServiceProxy("pick", Pick)
+        rospy.wait_for_service("pick_ranked", timeout=30.0)
+        cls.pick_ranked = rospy.ServiceProxy("pick_ranked", PickRanked)
         time.sleep(1.0)
 
     @classmethod
     def on_tcp(cls, m):
         with cls.lock:
             cls.tcp.append((m.pose.position.x, m.pose.position.y, m.pose.position.z))
+
+    @classmethod
+    def on_oracle_call(cls, m):
+        with cls.lock:
+            cls.oracle_calls.append((m.point.x, m.point.y, m.point.z))
 
     @classmethod
     def on_js(cls, m):
@@ -146,6 +155,57 @@ class ControllerSimTest(unittest.TestCase):
             self.assertLess(max(abs(a - b) for a, b in zip(q, later[0])), 1e-12)
         self.assertGreater(max(abs(a - b) for a, b in zip(later[-1], HOME)), 0.05)
         self.assertGreater(tcp[-1][2], 0.06)  # lifted off the table before stopping
+
+    def ranked(self, grasps, max_seal_attempts):
+        time.sleep(0.2)
+        with self.lock:
+            del type(self).oracle_calls[:]
+            type(self).js = []
+        res = self.pick_ranked(PickRankedRequest(grasps=grasps, max_seal_attempts=max_seal_attempts))
+        time.sleep(0.5)
+        with self.lock:
+            return res, list(type(self).oracle_calls), list(type(self).js)
+
+    def test_f_seal_feedback_retries_the_next_candidate(self):
+        # Issue 7: the first candidate's seal fails in the oracle (edge), the second seals.
+        first, second = pose("base_link", 0.50, 0.25, 0.05), pose("base_link", 0.50, 0.05, 0.05)
+        res, calls, js = self.ranked([first, second], 3)
+        self.assertTrue(res.result.success, res.result.cause + ": " + res.result.detail)
+        self.assertEqual(res.result.attempts, 2)
+        self.assertAlmostEqual(res.result.grasp_pose.pose.position.y, 0.05, places=6)
+        self.assertIn("after 1 failed seal", res.result.detail)
+        # Both attempts recorded, in order, with the oracle's reason on the first.
+        self.assertEqual(len(res.attempts), 2)
+        a0, a1 = res.attempts
+        self.assertEqual((a0.grasp_index, a0.step, a0.cause, a0.contact), (0, "seal", "no_seal", True))
+        self.assertIn("edge", a0.detail)
+        self.assertLess(a0.vacuum_pressure, 5000.0)
+        self.assertEqual((a1.grasp_index, a1.step, a1.cause, a1.contact), (1, "", "", True))
+        self.assertGreater(a1.vacuum_pressure, 30000.0)
+        self.assertLessEqual(a0.end_time, a1.start_time + 1e-9)
+        self.assertAlmostEqual(a1.end_time, res.result.cycle_time, places=6)
+        self.assertEqual(a0.grasp_pose.header.frame_id, "base_link")
+        # The oracle was asked twice: at the first grasp, then at the second.
+        self.assertEqual(len(calls), 2)
+        self.assertAlmostEqual(calls[0][1], 0.25, places=6)
+        self.assertAlmostEqual(calls[1][1], 0.05, places=6)
+        self.assertLess(max(abs(a - b) for a, b in zip(js[-1], HOME)), 1e-6)
+
+    def test_g_seal_feedback_respects_the_attempt_limit(self):
+        first, second = pose("base_link", 0.50, 0.25, 0.05), pose("base_link", 0.50, 0.05, 0.05)
+        res, calls, _ = self.ranked([first, second], 1)
+        self.assertFalse(res.result.success)
+        self.assertEqual(res.result.cause, "no_seal", res.result.detail)
+        self.assertEqual(len(res.attempts), 1)
+        self.assertEqual(len(calls), 1)
+        # 0 = the node's ~max_seal_attempts (default 1, no retry: the pick service's behaviour).
+        res, calls, _ = self.ranked([first, second], 0)
+        self.assertEqual(res.result.cause, "no_seal", res.result.detail)
+        self.assertEqual(len(calls), 1)
+        # Bad limit: refused without motion.
+        res, calls, _ = self.ranked([first, second], -1)
+        self.assertEqual(res.result.cause, "invalid_input")
+        self.assertEqual(len(calls), 0)
 
 
 if __name__ == "__main__":

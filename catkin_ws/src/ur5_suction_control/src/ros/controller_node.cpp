@@ -4,6 +4,7 @@
 // trajectories, suction command and vacuum pressure. See README.md.
 #include <bag_msgs/CheckGrasp.h>
 #include <bag_msgs/Pick.h>
+#include <bag_msgs/PickRanked.h>
 #include <bag_msgs/PickResult.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/package.h>
@@ -88,6 +89,7 @@ class ControllerNode {
     }
     sub_grasp_ = nh_.subscribe("grasp_pose", 5, &ControllerNode::onGraspPose, this);
     srv_pick_ = nh_.advertiseService("pick", &ControllerNode::onPick, this);
+    srv_pick_ranked_ = nh_.advertiseService("pick_ranked", &ControllerNode::onPickRanked, this);
     timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / publish_rate_),
                                  [this](const ros::WallTimerEvent&) { onTimer(); });
     ROS_INFO("controller_node: backend=%s, %s -> %s, %zu collision boxes, time_scale=%.2f",
@@ -119,6 +121,9 @@ class ControllerNode {
     oracle_timeout_ = param<double>(pnh, "oracle_timeout", 5.0);
     if (!(oracle_timeout_ > 0.0)) badParam("oracle_timeout", "must be > 0 s");
     scene_id_ = param<std::string>(pnh, "scene_id", "");
+    // Seal feedback (issue 7): contacts per pick; default = config pick.max_seal_attempts (1).
+    max_seal_attempts_ = param<int>(pnh, "max_seal_attempts", cfg_.pick.max_seal_attempts);
+    if (max_seal_attempts_ < 1 || max_seal_attempts_ > 100) badParam("max_seal_attempts", "must be in [1, 100]");
     std::vector<double> q0;
     if (pnh.getParam("initial_joints", q0)) {
       if (q0.size() != 6) badParam("initial_joints", "must have 6 values (rad)");
@@ -282,7 +287,8 @@ class ControllerNode {
     return true;
   }
 
-  bag_msgs::PickResult runPick(const std::vector<geometry_msgs::PoseStamped>& msgs) {
+  bag_msgs::PickResult runPick(const std::vector<geometry_msgs::PoseStamped>& msgs, int max_seal_attempts = 0,
+                               std::vector<bag_msgs::PickAttempt>* attempts = nullptr) {
     bag_msgs::PickResult r;
     r.header.stamp = ros::Time::now();
     r.header.frame_id = cfg_.base_frame;
@@ -313,7 +319,22 @@ class ControllerNode {
     }
     sim_wall0_ = ros::WallTime::now();
     sim_t0_ = backend_->now();
-    const PickOutcome o = seq_->run(grasps, *backend_);
+    const PickOutcome o = seq_->run(grasps, *backend_, max_seal_attempts > 0 ? max_seal_attempts : max_seal_attempts_);
+    if (attempts != nullptr) {
+      for (const auto& a : o.records) {
+        bag_msgs::PickAttempt m;
+        m.grasp_index = a.grasp_index;
+        m.grasp_pose = in_base[a.grasp_index];
+        m.step = a.step;
+        m.cause = a.cause;
+        m.detail = a.detail;
+        m.contact = a.contact;
+        m.vacuum_pressure = a.vacuum_pressure;
+        m.start_time = a.start_time;
+        m.end_time = a.end_time;
+        attempts->push_back(m);
+      }
+    }
     busy_ = false;
     publishState();
     r.header.stamp = ros::Time::now();
@@ -355,6 +376,27 @@ class ControllerNode {
     return true;
   }
 
+  bool onPickRanked(bag_msgs::PickRanked::Request& req, bag_msgs::PickRanked::Response& res) {
+    if (req.max_seal_attempts < 0 || req.max_seal_attempts > 100) {
+      res.result.cause = "invalid_input";
+      res.result.detail = "max_seal_attempts must be in [0, 100] (0 = the node's ~max_seal_attempts)";
+      ROS_ERROR_THROTTLE(1.0, "controller_node: pick_ranked refused: %s", res.result.detail.c_str());
+      return true;
+    }
+    if (req.grasps.empty()) {
+      res.result.cause = "invalid_input";
+      res.result.detail = "no grasp pose given";
+      ROS_ERROR_THROTTLE(1.0, "controller_node: pick_ranked refused: %s", res.result.detail.c_str());
+      return true;
+    }
+    res.result = runPick(req.grasps, req.max_seal_attempts, &res.attempts);
+    if (res.result.cause == "invalid_input")
+      ROS_ERROR_THROTTLE(1.0, "controller_node: pick_ranked refused: %s", res.result.detail.c_str());
+    else
+      pub_result_.publish(res.result);
+    return true;
+  }
+
   ros::NodeHandle nh_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
@@ -370,7 +412,8 @@ class ControllerNode {
   ros::ServiceClient oracle_;
   ros::Publisher pub_js_, pub_traj_, pub_suction_, pub_pressure_, pub_result_, pub_tcp_;
   ros::Subscriber sub_grasp_;
-  ros::ServiceServer srv_pick_;
+  ros::ServiceServer srv_pick_, srv_pick_ranked_;
+  int max_seal_attempts_ = 1;
   ros::WallTimer timer_;
   std::atomic<bool> busy_{false};
   std::mutex disp_mu_, pub_mu_;
