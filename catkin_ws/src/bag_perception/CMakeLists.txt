@@ -28,6 +28,7 @@ add_library(bag_perception_core
   src/core/normals.cpp
   src/core/strategies.cpp
   src/core/seal_aware.cpp
+  src/core/fusion.cpp
   src/core/box_grasp.cpp
   src/core/grasp.cpp
   src/core/orientation.cpp
@@ -72,7 +73,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_real_captures.cpp
     test/test_box_grasp.cpp
     test/test_parameters.cpp
-    test/test_seal_aware.cpp)
+    test/test_seal_aware.cpp
+    test/test_fusion.cpp)
   target_link_libraries(test_core bag_perception_core)
   target_compile_definitions(test_core PRIVATE
     BAGPICK_DEFAULT_REAL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/real")

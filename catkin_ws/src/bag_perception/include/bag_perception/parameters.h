@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "bag_perception/fusion.h"
 #include "bag_perception/grasp.h"
 #include "bag_perception/preprocess.h"
 
@@ -13,6 +14,7 @@ namespace bag_perception {
 struct PipelineConfig {
   PreprocessConfig preprocess;
   GraspConfig grasp;
+  FusionConfig fusion;  // before preprocessing; the Preprocess nodelet and grasp_cli
 };
 
 struct ParameterInfo {

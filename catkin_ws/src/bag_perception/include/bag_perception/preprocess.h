@@ -50,9 +50,13 @@ struct PreprocessResult {
 PreprocessResult preprocess(const Cloud& input, const PreprocessConfig& config);
 
 // Building blocks, exposed for tests and for the other strategies.
-Cloud::Ptr finitePoints(const Cloud& input);
-PlaneModel fitTablePlane(const Cloud& finite, const PreprocessConfig& config);
-Cloud::Ptr pointsAbovePlane(const Cloud& finite, const PlaneModel& plane, double margin);
+// Every stride-th finite point of input; *finite_count = all finite points.
+Cloud::Ptr sampleFinite(const Cloud& input, int stride, int* finite_count);
+// RANSAC plane of the samples, normal toward config.viewpoint; throws kNoPlane.
+PlaneModel fitTablePlane(const Cloud::ConstPtr& samples, const PreprocessConfig& config);
+// One pass over the raw input: sets plane->inliers to the points within `band` of it and
+// returns those farther than `band` on the camera's side (NaN points fall out of both).
+Cloud::Ptr splitAtPlane(const Cloud& input, double band, PlaneModel* plane);
 Cloud::Ptr voxelDownsample(const Cloud::ConstPtr& cloud, double leaf_size);
 Cloud::Ptr keepNearest(const Cloud& cloud, const Eigen::Vector3f& viewpoint, double fraction);
 // Largest Euclidean cluster; throws kNoCluster when none has min_cluster_size points.

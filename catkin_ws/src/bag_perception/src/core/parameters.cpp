@@ -15,6 +15,8 @@ struct Accessor {
 
 const std::map<std::string, Accessor>& accessors() {
   static const std::map<std::string, Accessor> table = {
+      {"fusion_frames", {nullptr, [](PipelineConfig& c) -> int& { return c.fusion.frames; }}},
+      {"fusion_min_valid", {nullptr, [](PipelineConfig& c) -> int& { return c.fusion.min_valid; }}},
       {"plane_distance_threshold", {[](PipelineConfig& c) -> double& { return c.preprocess.plane_distance_threshold; }, nullptr}},
       {"plane_max_iterations", {nullptr, [](PipelineConfig& c) -> int& { return c.preprocess.plane_max_iterations; }}},
       {"plane_fit_stride", {nullptr, [](PipelineConfig& c) -> int& { return c.preprocess.plane_fit_stride; }}},
@@ -58,6 +60,8 @@ const std::map<std::string, Accessor>& accessors() {
 
 const std::vector<ParameterInfo>& preprocessParameters() {
   static const std::vector<ParameterInfo> params = {
+      {"fusion_frames", true, "depth fusion: organized frames fused per pixel before preprocessing (1 = off)"},
+      {"fusion_min_valid", true, "depth fusion: valid samples a pixel needs (0 = a majority)"},
       {"plane_distance_threshold", false, "RANSAC inlier band of the table plane (m)"},
       {"plane_max_iterations", true, "RANSAC iterations"},
       {"plane_fit_stride", true, "RANSAC fits on every n-th valid point; inliers counted on all"},

@@ -41,22 +41,19 @@ std::string validate(const PreprocessConfig& c) {
   return err.str();
 }
 
-Cloud::Ptr finitePoints(const Cloud& input) {
-  Cloud::Ptr out(new Cloud);
-  out->reserve(input.size());
+Cloud::Ptr sampleFinite(const Cloud& input, int stride, int* finite_count) {
+  Cloud::Ptr samples(new Cloud);
+  samples->reserve(input.size() / stride + 1);
+  int finite = 0;
   for (const auto& p : input.points) {
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) out->push_back(p);
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) continue;
+    if (finite++ % stride == 0) samples->push_back(p);
   }
-  out->header = input.header;
-  return out;
+  *finite_count = finite;
+  return samples;
 }
 
-PlaneModel fitTablePlane(const Cloud& finite, const PreprocessConfig& config) {
-  Cloud::Ptr samples(new Cloud);
-  samples->reserve(finite.size() / config.plane_fit_stride + 1);
-  for (std::size_t i = 0; i < finite.size(); i += config.plane_fit_stride) {
-    samples->push_back(finite.points[i]);
-  }
+PlaneModel fitTablePlane(const Cloud::ConstPtr& samples, const PreprocessConfig& config) {
   pcl::SACSegmentation<Point> seg;
   seg.setModelType(pcl::SACMODEL_PLANE);
   seg.setMethodType(pcl::SAC_RANSAC);
@@ -69,7 +66,7 @@ PlaneModel fitTablePlane(const Cloud& finite, const PreprocessConfig& config) {
   if (samples->size() >= 3) seg.segment(inliers, coefficients);
   if (coefficients.values.size() != 4 || inliers.indices.empty()) {
     throw PerceptionError(ErrorCode::kNoPlane, "RANSAC found no plane in " +
-                                                   std::to_string(finite.size()) + " points");
+                                                   std::to_string(samples->size()) + " sampled points");
   }
   PlaneModel plane;
   const Eigen::Vector3f n(coefficients.values[0], coefficients.values[1], coefficients.values[2]);
@@ -81,28 +78,24 @@ PlaneModel fitTablePlane(const Cloud& finite, const PreprocessConfig& config) {
     plane.normal = -plane.normal;
     plane.d = -plane.d;
   }
-  const float band = static_cast<float>(config.plane_distance_threshold);
-  plane.inliers = static_cast<int>(std::count_if(finite.begin(), finite.end(), [&](const Point& p) {
-    return std::abs(plane.signedDistance(p.getVector3fMap())) <= band;
-  }));
-  const double needed = config.min_plane_inlier_fraction * static_cast<double>(finite.size());
-  if (plane.inliers < 3 || plane.inliers < needed) {
-    std::ostringstream msg;
-    msg << "largest plane holds " << plane.inliers << " of " << finite.size()
-        << " points, below min_plane_inlier_fraction " << config.min_plane_inlier_fraction;
-    throw PerceptionError(ErrorCode::kNoPlane, msg.str());
-  }
   return plane;
 }
 
-Cloud::Ptr pointsAbovePlane(const Cloud& finite, const PlaneModel& plane, double margin) {
-  Cloud::Ptr out(new Cloud);
-  const float m = static_cast<float>(margin);
-  for (const auto& p : finite.points) {
-    if (plane.signedDistance(p.getVector3fMap()) > m) out->push_back(p);
+Cloud::Ptr splitAtPlane(const Cloud& input, double band, PlaneModel* plane) {
+  Cloud::Ptr above(new Cloud);
+  const float b = static_cast<float>(band);
+  int inliers = 0;
+  for (const auto& p : input.points) {
+    const float d = plane->signedDistance(p.getVector3fMap());
+    if (std::abs(d) <= b) {
+      ++inliers;
+    } else if (d > b) {
+      above->push_back(p);
+    }
   }
-  out->header = finite.header;
-  return out;
+  plane->inliers = inliers;
+  above->header = input.header;
+  return above;
 }
 
 Cloud::Ptr voxelDownsample(const Cloud::ConstPtr& cloud, double leaf_size) {
@@ -174,16 +167,24 @@ PreprocessResult preprocess(const Cloud& input, const PreprocessConfig& config) 
 
   PreprocessResult result;
   StageTimer timer(&result.timings);
-  Cloud::Ptr finite = finitePoints(input);
-  result.valid_points = static_cast<int>(finite->size());
-  if (finite->empty()) {
+  // No NaN-free copy of the full cloud: the plane fits on a finite sample and the one
+  // pass of splitAtPlane drops NaN points by itself.
+  const Cloud::Ptr samples = sampleFinite(input, config.plane_fit_stride, &result.valid_points);
+  if (result.valid_points == 0) {
     throw PerceptionError(ErrorCode::kNoValidPoints,
                           "all " + std::to_string(input.size()) + " input points are NaN/inf");
   }
   timer.mark("nan_removal");
 
-  result.table = fitTablePlane(*finite, config);
-  Cloud::Ptr above = pointsAbovePlane(*finite, result.table, config.plane_distance_threshold);
+  result.table = fitTablePlane(samples, config);
+  Cloud::Ptr above = splitAtPlane(input, config.plane_distance_threshold, &result.table);
+  const double needed = config.min_plane_inlier_fraction * static_cast<double>(result.valid_points);
+  if (result.table.inliers < 3 || result.table.inliers < needed) {
+    std::ostringstream msg;
+    msg << "largest plane holds " << result.table.inliers << " of " << result.valid_points
+        << " points, below min_plane_inlier_fraction " << config.min_plane_inlier_fraction;
+    throw PerceptionError(ErrorCode::kNoPlane, msg.str());
+  }
   result.above_table_points = static_cast<int>(above->size());
   timer.mark("table_removal");
 

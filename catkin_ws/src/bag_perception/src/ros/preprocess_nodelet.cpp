@@ -9,6 +9,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include "bag_perception/fusion.h"
 #include "bag_perception/preprocess.h"
 #include "bag_perception/ros/conversions.h"
 #include "bag_perception/ros/ros_parameters.h"
@@ -20,12 +21,17 @@ class PreprocessNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    const std::string problem = readParameters(pnh, preprocessParameters(), &config_);
+    std::string problem = readParameters(pnh, preprocessParameters(), &config_);
+    const std::string method = readString(pnh, "fusion_method", "median");
+    if (problem.empty() && !parseFusionMethod(method, &config_.fusion.method)) {
+      problem = "parameter " + pnh.resolveName("fusion_method") + " must be median | mean, got '" + method + "'";
+    }
     if (!problem.empty()) {
       NODELET_FATAL_STREAM("refusing to start: " << problem);
       throw std::invalid_argument(problem);
     }
     log_ = std::make_unique<CauseThrottledLog>(getName(), 2.0);
+    fusion_ = std::make_unique<TemporalFusion>(config_.fusion);
     bag_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("bag_cloud", 1);
     table_pub_ = pnh.advertise<bag_msgs::PlaneCoefficients>("table", 1);
     cloud_sub_ = nh.subscribe("camera/depth/color/points", 1, &PreprocessNodelet::onCloud, this);
@@ -39,7 +45,9 @@ class PreprocessNodelet : public nodelet::Nodelet {
       return;
     }
     try {
-      const Cloud::Ptr cloud = toCloud(*msg);
+      Cloud::Ptr cloud = toCloud(*msg);
+      // Depth fusion over the last fusion_frames organized clouds (1 = off).
+      if (config_.fusion.frames > 1 && cloud->isOrganized()) cloud = fusion_->push(cloud);
       const PreprocessResult result = preprocess(*cloud, config_.preprocess);
       sensor_msgs::PointCloud2Ptr out(new sensor_msgs::PointCloud2);
       pcl::toROSMsg(*result.bag_cloud, *out);
@@ -54,6 +62,7 @@ class PreprocessNodelet : public nodelet::Nodelet {
 
   PipelineConfig config_;
   std::unique_ptr<CauseThrottledLog> log_;
+  std::unique_ptr<TemporalFusion> fusion_;
   ros::Subscriber cloud_sub_;
   ros::Publisher bag_pub_, table_pub_;
 };

@@ -32,7 +32,8 @@ std::string readParameters(const ros::NodeHandle& nh, const std::vector<Paramete
     error = setParameter(config, info.name, value);
     if (!error.empty()) return "parameter " + nh.resolveName(info.name) + ": " + error;
   }
-  std::string invalid = validate(config->preprocess);
+  std::string invalid = validate(config->fusion);
+  if (invalid.empty()) invalid = validate(config->preprocess);
   if (invalid.empty()) invalid = validate(config->grasp);
   return invalid.empty() ? "" : "parameter " + invalid;
 }

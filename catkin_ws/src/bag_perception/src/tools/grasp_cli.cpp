@@ -1,6 +1,8 @@
 // grasp_cli: the bag_perception core on a PCD file, no ROS master. Prints one JSON object.
 //   grasp_cli --strategy normal_error|z_error|ascc|yolo_box|seal_aware [--box x1,y1,x2,y2]
-//             [--set name=value ...] [--candidates] [--save-bag BAG.pcd] CLOUD.pcd
+//             [--set name=value ...] [--candidates] [--save-bag BAG.pcd]
+//             [--fusion-method median|mean] CLOUD.pcd [MORE.pcd ...]
+// Several clouds (frames of one static view) are fused per pixel before preprocessing.
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -10,6 +12,7 @@
 #include <pcl/io/pcd_io.h>
 
 #include "bag_perception/box_grasp.h"
+#include "bag_perception/fusion.h"
 #include "bag_perception/grasp.h"
 #include "bag_perception/parameters.h"
 #include "bag_perception/preprocess.h"
@@ -22,6 +25,8 @@ namespace {
 
 struct Options {
   std::string pcd_path;
+  std::vector<std::string> more_paths;  // further frames for depth fusion
+  std::string fusion_method = "median";
   std::string strategy = "normal_error";
   bool has_box = false;
   bp::PixelBox box;
@@ -33,7 +38,8 @@ struct Options {
 int usage(const std::string& problem) {
   std::cerr << "grasp_cli: " << problem << "\n"
             << "usage: grasp_cli --strategy normal_error|z_error|ascc|yolo_box|seal_aware "
-               "[--box x1,y1,x2,y2] [--set name=value ...] [--candidates] [--save-bag BAG.pcd] CLOUD.pcd\n"
+               "[--box x1,y1,x2,y2] [--set name=value ...] [--candidates] [--save-bag BAG.pcd] "
+               "[--fusion-method median|mean] CLOUD.pcd [MORE.pcd ...]\n"
             << "parameters for --set:";
   for (const auto* list : {&bp::preprocessParameters(), &bp::graspParameters()}) {
     for (const auto& p : *list) std::cerr << "\n  " << p.name << ": " << p.description;
@@ -69,10 +75,14 @@ bool parseArgs(int argc, char** argv, Options* opt, std::string* problem) {
       }
     } else if (arg == "--save-bag" && has_value) {
       opt->save_bag_path = argv[++i];
+    } else if (arg == "--fusion-method" && has_value) {
+      opt->fusion_method = argv[++i];
     } else if (arg == "--candidates") {
       opt->all_candidates = true;
     } else if (!arg.empty() && arg[0] != '-' && opt->pcd_path.empty()) {
       opt->pcd_path = arg;
+    } else if (!arg.empty() && arg[0] != '-') {
+      opt->more_paths.push_back(arg);
     } else {
       return *problem = "unexpected argument '" + arg + "'", false;
     }
@@ -89,6 +99,19 @@ nlohmann::json run(const Options& opt, const bp::PipelineConfig& config) {
   }
   nlohmann::json out;
   out["cloud"] = {{"path", opt.pcd_path}, {"width", cloud->width}, {"height", cloud->height}};
+  if (!opt.more_paths.empty()) {
+    std::vector<bp::Cloud::ConstPtr> frames{cloud};
+    for (const auto& path : opt.more_paths) {
+      bp::Cloud::Ptr frame(new bp::Cloud);
+      if (pcl::io::loadPCDFile(path, *frame) != 0) throw std::runtime_error("cannot read " + path);
+      frames.push_back(frame);
+    }
+    bp::FusionConfig fusion = config.fusion;
+    fusion.frames = static_cast<int>(frames.size());
+    if (fusion.min_valid > fusion.frames) fusion.min_valid = fusion.frames;
+    cloud = bp::fuseFrames(frames, fusion);
+    out["fused_frames"] = frames.size();
+  }
   out["strategy"] = bp::toString(strategy);
   std::vector<bp::GraspCandidate> candidates;
   bp::StageTimings timings;
@@ -146,9 +169,12 @@ int main(int argc, char** argv) {
   if (!parseArgs(argc, argv, &opt, &problem)) return usage(problem);
   bp::Strategy strategy;
   if (!bp::parseStrategy(opt.strategy, &strategy)) return usage("unknown strategy '" + opt.strategy + "'");
+  bp::FusionMethod fusion_method;
+  if (!bp::parseFusionMethod(opt.fusion_method, &fusion_method)) return usage("--fusion-method wants median | mean");
   if (strategy == bp::Strategy::kYoloBox && !opt.has_box) return usage("yolo_box needs --box");
   bp::PipelineConfig config;
   config.grasp.strategy = strategy;
+  config.fusion.method = fusion_method;
   for (const auto& kv : opt.overrides) {
     const std::string err = bp::setParameter(&config, kv.first, kv.second);
     if (!err.empty()) return usage(err);
