@@ -80,3 +80,23 @@ class TinyYolo(nn.Module):
 
 def count_parameters(model):
     return sum(p.numel() for p in model.parameters())
+
+
+@torch.no_grad()
+def fuse_conv_bn(model):
+    """Fold every BatchNorm into the preceding conv (inference only; exact up to float
+    rounding). Returns the model, modified in place."""
+    for seq in model.modules():
+        if not isinstance(seq, nn.Sequential) or len(seq) < 2:
+            continue
+        if isinstance(seq[0], nn.Conv2d) and isinstance(seq[1], nn.BatchNorm2d):
+            conv, bn = seq[0], seq[1]
+            fused = nn.Conv2d(conv.in_channels, conv.out_channels, conv.kernel_size, conv.stride,
+                              conv.padding, bias=True).to(conv.weight.device)
+            scale = bn.weight / torch.sqrt(bn.running_var + bn.eps)
+            fused.weight.copy_(conv.weight * scale.view(-1, 1, 1, 1))
+            b = conv.bias if conv.bias is not None else torch.zeros_like(bn.running_mean)
+            fused.bias.copy_((b - bn.running_mean) * scale + bn.bias)
+            seq[0] = fused
+            seq[1] = nn.Identity()
+    return model

@@ -9,7 +9,7 @@ import torch
 
 from .anchors import read_anchors
 from .augment import letterbox
-from .model import TinyYolo
+from .model import TinyYolo, fuse_conv_bn
 from .postprocess import decode, filter_detections, unletterbox
 from .voc import read_classes
 
@@ -85,6 +85,8 @@ class YOLO:
             self.model.load_state_dict(blob["model"])
         except Exception as e:
             raise WeightsError("weights file %s does not fit the network (%s)" % (weights_path, str(e).splitlines()[0]))
+        self.model.eval()
+        fuse_conv_bn(self.model)  # BN folded into the convs: same output, a few % faster
         self.model.to(self.device).eval()
         self.score_threshold = float(score_threshold)
         self.nms_threshold = float(nms_threshold)

@@ -86,3 +86,21 @@ def test_image_conversion_encodings():
         image_to_rgb(b"", 0, 0, "rgb8", 0)
     with pytest.raises(InputImageError, match="bytes"):
         image_to_rgb(b"\0" * 5, 3, 2, "rgb8", 9)
+
+
+def test_fused_batchnorm_gives_the_same_output():
+    import copy
+    from bag_detector_py.model import fuse_conv_bn
+    torch.manual_seed(1)
+    m = TinyYolo(1, 3, 0.25)
+    m.train()
+    with torch.no_grad():  # non-trivial running statistics
+        for _ in range(3):
+            m(torch.rand(2, 3, 96, 96))
+    m.eval()
+    f = fuse_conv_bn(copy.deepcopy(m)).eval()
+    assert not any(isinstance(x, torch.nn.BatchNorm2d) for x in f.modules())
+    x = torch.rand(1, 3, 96, 96)
+    with torch.no_grad():
+        for a, b in zip(m(x), f(x)):
+            torch.testing.assert_close(a, b, rtol=1e-4, atol=1e-4)
