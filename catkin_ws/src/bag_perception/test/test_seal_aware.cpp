@@ -44,7 +44,14 @@ bp::Cloud::Ptr heightField(float x0, float x1, float y0, float y1, float step,
   return cloud;
 }
 
-bp::SealAwareResult run(const bp::Cloud::Ptr& cloud, const bp::SealAwareConfig& config = bp::SealAwareConfig(),
+// Every point a candidate (the default evaluates a 10 mm lattice), to check each one.
+bp::SealAwareConfig everyPoint() {
+  bp::SealAwareConfig c;
+  c.candidate_stride = 1;
+  return c;
+}
+
+bp::SealAwareResult run(const bp::Cloud::Ptr& cloud, const bp::SealAwareConfig& config = everyPoint(),
                         const bp::BoxPrior* box = nullptr, int max_candidates = 100000) {
   bp::ScoringConfig scoring;
   scoring.max_candidates = max_candidates;  // every point, to check each one
@@ -112,6 +119,10 @@ TEST(SealAwareBoundary, ValidOnlyWhereTheFootprintFitsInsideTheOutline) {
   for (std::size_t k = 1; k < r.terms.size(); ++k) {
     if (r.terms[k].valid) EXPECT_LE(r.terms[k - 1].total, r.terms[k].total);
   }
+  // The default 10 mm lattice: a quarter of the candidates, the same best point.
+  const bp::SealAwareResult lattice = run(cloud, bp::SealAwareConfig());
+  EXPECT_NEAR(static_cast<double>(lattice.candidates.size()) / cloud->size(), 0.25, 0.03);
+  EXPECT_LT(lattice.candidates.front().position.head<2>().norm(), 0.004f);
 }
 
 TEST(SealAwareRim, CylinderRimDeviationMatchesTheClosedForm) {
@@ -218,7 +229,7 @@ TEST(SealAwareBox, CandidatesStayInsideTheDetectorBox) {
   // Patch spans u in [320 - 500*0.1/0.77, ...]: the box keeps the left (x < 0) half.
   box.box = {0, 0, 320, 479};
   box.centre = Eigen::Vector3f(-0.05f, 0.0f, kTableZ - 0.03f);
-  const bp::SealAwareResult r = run(cloud, bp::SealAwareConfig(), &box);
+  const bp::SealAwareResult r = run(cloud, everyPoint(), &box);
   int valid = 0;
   for (std::size_t k = 0; k < r.candidates.size(); ++k) {
     const Eigen::Vector3f p = r.candidates[k].position;
@@ -278,7 +289,7 @@ TEST(SealAwareSupport, PlatformUnderTheBagIsRemoved) {
 TEST(SealAwareBadInput, TooSmallForTheCupGivesRankedRejections) {
   // 40 x 40 mm: no footprint fits; the list is still ranked and every entry says why.
   const auto cloud = heightField(-0.02f, 0.02f, -0.02f, 0.02f, 0.005f, [](float, float) { return 0.03f; });
-  const bp::SealAwareResult r = run(cloud, bp::SealAwareConfig(), nullptr, 10);
+  const bp::SealAwareResult r = run(cloud, everyPoint(), nullptr, 10);
   ASSERT_EQ(r.candidates.size(), 10u);
   for (const auto& t : r.terms) {
     EXPECT_FALSE(t.valid);
@@ -301,6 +312,18 @@ TEST(SealAwarePipeline, RayCastBoxTopThroughTheNormalPipeline) {
   const bp::PreprocessResult pre = bp::preprocess(*bt::render(scene), bp::PreprocessConfig());
   bp::GraspConfig config;
   config.strategy = bp::Strategy::kSealAware;
+  // The default 10 mm lattice: the best is valid, on the top face, the cup inside it.
+  const bp::GraspResult coarse = bp::computeCloudGrasps(pre.bag_cloud, pre.table, config);
+  ASSERT_FALSE(coarse.seal_terms.empty());
+  EXPECT_TRUE(coarse.seal_terms.front().valid) << coarse.seal_terms.front().reasons;
+  {
+    const bt::Box& box = scene.boxes[0];
+    const Eigen::Vector3f local = box.rotation.transpose() * (coarse.candidates.front().position - box.centre);
+    EXPECT_GE(std::min(box.half_extents.x() - std::abs(local.x()), box.half_extents.y() - std::abs(local.y())),
+              footprint() - 0.0025f);
+  }
+  // Every point: the ten best are all valid.
+  config.seal.candidate_stride = 1;
   const bp::GraspResult r = bp::computeCloudGrasps(pre.bag_cloud, pre.table, config);
   ASSERT_EQ(r.candidates.size(), static_cast<std::size_t>(config.scoring.max_candidates));
   ASSERT_EQ(r.seal_terms.size(), r.candidates.size());

@@ -18,6 +18,8 @@ struct NormalConfig {
   int curvature_neighbours = 10;
   // Normals are flipped to face this point (the camera centre).
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
+  // ASCC's small-plane curvature (a second PCA pass); seal_aware does without it.
+  bool small_planes = true;
 };
 
 std::string validate(const NormalConfig& config);

@@ -26,6 +26,9 @@ struct SealAwareConfig {
   // the plane normal); the seam flange and ports lie lower (bag_sim: flange at ~40 % of
   // the thickness, >= 20 mm below the top).
   double body_drop = 0.012;
+  // Candidates: the points of every n-th grid cell in both directions (1 = every point;
+  // 2 = a 10 mm lattice at the default 5 mm grid, a quarter of the rim projections).
+  int candidate_stride = 2;
   // Rim projection: angular bins and half width (m) of the rim annulus.
   int rim_bins = 24;
   double rim_band = 0.004;

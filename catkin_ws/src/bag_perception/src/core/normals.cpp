@@ -33,6 +33,7 @@ SurfaceFeatures computeSurfaceFeatures(const Cloud::ConstPtr& cloud, const Norma
   features.normals.reset(new NormalCloud);
   estimator.compute(*features.normals);
 
+  if (!config.small_planes) return features;
   // ASCC's small planes: the same PCA over the k nearest points; only curvature is kept.
   NormalCloud small_planes;
   estimator.setRadiusSearch(0.0);

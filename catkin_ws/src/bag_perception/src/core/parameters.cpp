@@ -52,6 +52,7 @@ const std::map<std::string, Accessor>& accessors() {
       {"seal_weight_hold", {[](PipelineConfig& c) -> double& { return c.grasp.seal.weight_hold; }, nullptr}},
       {"seal_weight_angle", {[](PipelineConfig& c) -> double& { return c.grasp.seal.weight_angle; }, nullptr}},
       {"seal_rim_bins", {nullptr, [](PipelineConfig& c) -> int& { return c.grasp.seal.rim_bins; }}},
+      {"seal_candidate_stride", {nullptr, [](PipelineConfig& c) -> int& { return c.grasp.seal.candidate_stride; }}},
   };
   return table;
 }
@@ -89,6 +90,7 @@ const std::vector<ParameterInfo>& graspParameters() {
       {"seal_grid_resolution", false, "seal_aware: cell edge of the outline grid in the bag plane (m)"},
       {"seal_body_drop", false, "seal_aware: body = cells within this (m) of the top height; lower = seam flange / ports"},
       {"seal_rim_band", false, "seal_aware: half width of the projected rim annulus (m)"},
+      {"seal_candidate_stride", true, "seal_aware: candidates on every n-th outline grid cell (1 = every point)"},
       {"seal_rim_bins", true, "seal_aware: angular bins of the projected rim"},
       {"seal_min_rim_coverage", false, "seal_aware: fewest rim bins holding a point (fraction)"},
       {"seal_max_rim_rms", false, "seal_aware: largest RMS of the rim points about their least-squares plane (m)"},

@@ -149,18 +149,21 @@ Cloud::ConstPtr removeSupport(const Cloud::ConstPtr& cloud, const Eigen::Vector3
                               const SealAwareConfig& config, bool* removed) {
   *removed = false;
   if (cloud->size() < 50) return cloud;
+  // RANSAC on every 4th point (a support is large); inliers counted on all.
+  Cloud::Ptr samples(new Cloud);
+  for (std::size_t i = 0; i < cloud->size(); i += 4) samples->push_back(cloud->points[i]);
   pcl::SACSegmentation<Point> seg;
   seg.setModelType(pcl::SACMODEL_PLANE);
   seg.setMethodType(pcl::SAC_RANSAC);
   seg.setDistanceThreshold(0.006);
   seg.setMaxIterations(100);
   seg.setOptimizeCoefficients(true);
-  seg.setInputCloud(cloud);
+  seg.setInputCloud(samples);
   pcl::PointIndices inliers;
   pcl::ModelCoefficients k;
   seg.segment(inliers, k);
   if (k.values.size() != 4 ||
-      inliers.indices.size() < config.support_min_fraction * static_cast<double>(cloud->size())) {
+      inliers.indices.size() < config.support_min_fraction * static_cast<double>(samples->size())) {
     return cloud;
   }
   PlaneModel plane;
@@ -213,6 +216,10 @@ struct PlaneGrid {
   std::vector<float> outline_distance;  // m
   std::vector<float> body_distance;     // m
   float top = 0;                        // 95th height percentile (m along e3)
+
+  bool onLattice(int index, int stride) const {
+    return (index % width) % stride == 0 && (index / width) % stride == 0;
+  }
 
   bool cell(const Eigen::Vector3f& p, int* index) const {
     const Eigen::Vector3f d = p - origin;
@@ -317,6 +324,8 @@ std::string validate(const SealAwareConfig& c) {
     err << "seal_grid_resolution must be in [0.001, 0.02] m, got " << c.grid_resolution;
   else if (!(c.body_drop > 0.0 && c.body_drop <= 0.2))
     err << "seal_body_drop must be in (0, 0.2] m, got " << c.body_drop;
+  else if (c.candidate_stride < 1 || c.candidate_stride > 10)
+    err << "seal_candidate_stride must be in [1, 10], got " << c.candidate_stride;
   else if (c.rim_bins < 4 || c.rim_bins > 360)
     err << "seal_rim_bins must be in [4, 360], got " << c.rim_bins;
   else if (!(c.rim_band > 0.0 && c.rim_band < c.cup_radius))
@@ -486,7 +495,9 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   const Cloud::ConstPtr body = removeSupport(bag_cloud, normal_config.viewpoint, config, &result.support_removed);
   result.body_cloud.reset(new Cloud(*body));
   timer.mark("support_removal");
-  const SurfaceFeatures features = computeSurfaceFeatures(body, normal_config);
+  NormalConfig normals_only = normal_config;
+  normals_only.small_planes = false;
+  const SurfaceFeatures features = computeSurfaceFeatures(body, normals_only);
   timer.mark("normals");
   const PlaneGrid grid = buildGrid(*body, table, normal_config.viewpoint, config);
   timer.mark("outline");
@@ -513,7 +524,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
     const Eigen::Vector3f n = features.normals->points[i].getNormalVector3fMap();
     if (!n.allFinite()) continue;
     int c;
-    if (!grid.cell(p, &c)) continue;
+    if (!grid.cell(p, &c) || !grid.onLattice(c, config.candidate_stride)) continue;
     SealAwareTerms t;
     t.boundary_distance = grid.outline_distance[c];
     t.body_distance = grid.body_distance[c];

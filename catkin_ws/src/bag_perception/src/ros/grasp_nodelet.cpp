@@ -119,8 +119,9 @@ class GraspNodelet : public nodelet::Nodelet {
         }
       }
       const GraspResult result = computeCloudGrasps(toCloud(*cloud_msg), fromMsg(*table_msg), config_.grasp, prior);
-      publish(result.candidates, cloud_msg->header);
-      if (config_.grasp.strategy == Strategy::kSealAware) publishTerms(result.seal_terms, cloud_msg->header);
+      if (publish(result.candidates, cloud_msg->header) && config_.grasp.strategy == Strategy::kSealAware) {
+        publishTerms(result.seal_terms, cloud_msg->header);
+      }
     } catch (const PerceptionError& e) {
       log_->error(toString(e.code()), std::string(e.what()) + "; no pose published");
     }
@@ -199,18 +200,21 @@ class GraspNodelet : public nodelet::Nodelet {
     seal_pub_.publish(msg);
   }
 
-  void publish(const std::vector<GraspCandidate>& candidates, const std_msgs::Header& cloud_header) {
+  // False when nothing was published (no transform).
+  bool publish(const std::vector<GraspCandidate>& candidates, const std_msgs::Header& cloud_header) {
     Eigen::Isometry3d target_from_cloud;
     try {
       target_from_cloud = tf2::transformToEigen(tf_buffer_->lookupTransform(
           target_frame_, cloud_header.frame_id, cloud_header.stamp, ros::Duration(tf_timeout_)));
     } catch (const tf2::TransformException& e) {
-      return log_->error("missing_tf", std::string(e.what()) + "; no pose published");
+      log_->error("missing_tf", std::string(e.what()) + "; no pose published");
+      return false;
     }
     std_msgs::Header header = cloud_header;
     header.frame_id = target_frame_;
     candidates_pub_.publish(toMsg(candidates, config_.grasp.strategy, target_from_cloud, header));
     pose_pub_.publish(approachPose(candidates.front(), target_from_cloud, header));
+    return true;
   }
 
   PipelineConfig config_;

@@ -36,8 +36,9 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
 }
 
-nlohmann::json timeCloud(const bp::Cloud& cloud, bp::Strategy strategy, int repeat) {
+nlohmann::json timeCloud(const bp::Cloud& cloud, bp::Strategy strategy, int repeat, double keep_nearest) {
   bp::PreprocessConfig pre_config;
+  pre_config.keep_nearest_fraction = keep_nearest;
   bp::GraspConfig grasp_config;
   grasp_config.strategy = strategy;
   std::map<std::string, std::vector<double>> stages;
@@ -58,7 +59,7 @@ nlohmann::json timeCloud(const bp::Cloud& cloud, bp::Strategy strategy, int repe
   }
   nlohmann::json medians = nlohmann::json::object();
   for (const auto& s : stages) medians[s.first] = median(s.second);
-  return {{"strategy", bp::toString(strategy)}, {"stage_median_ms", medians},
+  return {{"strategy", bp::toString(strategy)}, {"keep_nearest_fraction", keep_nearest}, {"stage_median_ms", medians},
           {"total_median_ms", median(totals)}, {"grasp", grasp}};
 }
 
@@ -93,9 +94,19 @@ int main(int argc, char** argv) {
         written = out_dir + "/" + stem + "_" + std::to_string(size.first) + "x" + std::to_string(size.second) + ".pcd";
         pcl::io::savePCDFileBinary(written, *cloud);
       }
-      for (bp::Strategy s : {bp::Strategy::kNormalError, bp::Strategy::kZError, bp::Strategy::kAscc,
-                             bp::Strategy::kSealAware}) {
-        nlohmann::json row = timeCloud(*cloud, s, repeat);
+      // The paper's three with the paper's preprocessing; seal_aware with it and with every
+      // above-table voxel kept (keep_nearest_fraction 1.0, its recommended input).
+      const std::vector<std::pair<bp::Strategy, double>> runs = {
+          {bp::Strategy::kNormalError, 0.25}, {bp::Strategy::kZError, 0.25}, {bp::Strategy::kAscc, 0.25},
+          {bp::Strategy::kSealAware, 0.25}, {bp::Strategy::kSealAware, 1.0}};
+      for (const auto& run : runs) {
+        const bp::Strategy s = run.first;
+        nlohmann::json row;
+        try {
+          row = timeCloud(*cloud, s, repeat, run.second);
+        } catch (const bp::PerceptionError& e) {
+          row = {{"strategy", bp::toString(s)}, {"keep_nearest_fraction", run.second}, {"error", e.what()}};
+        }
         row["cloud"] = stem;
         row["resolution"] = std::to_string(size.first) + "x" + std::to_string(size.second);
         row["pcd"] = written;
