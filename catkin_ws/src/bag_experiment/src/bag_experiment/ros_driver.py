@@ -119,19 +119,27 @@ class TrialDriver:
         Latency runs from t_sent, just before this driver published the frame; for
         replayed bags (rosbag play sends them) it is not known and left None."""
         deadline = time.monotonic() + self.pose_timeout
-        results = {}
+        results, pose_only = {}, {}
         while time.monotonic() < deadline and not rospy.is_shutdown():
             for s, listener in self.listeners.items():
                 if s in results:
                     continue
                 for key in keys:
                     pose, cands, arrival = listener.get(key)
-                    if pose is not None:
-                        results[s] = (pose, cands, None if use_arrival else 1000.0 * (arrival - t_sent))
-                        break
+                    if pose is None:
+                        continue
+                    latency = None if use_arrival else 1000.0 * (arrival - t_sent)
+                    # Pose and candidates travel on two topics; wait for both.
+                    if cands is not None:
+                        results[s] = (pose, cands, latency)
+                    else:
+                        pose_only[s] = (pose, None, latency)
+                    break
             if len(results) == len(self.listeners):
                 break
             time.sleep(0.01)
+        for s, answer in pose_only.items():
+            results.setdefault(s, answer)
         return {s: results.get(s) for s in self.listeners}
 
     def pick_each(self, answers, row_base):
