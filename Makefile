@@ -61,8 +61,18 @@ experiment: build
 	$(ENV) rosrun bag_experiment run_session experiment --repeat $(REPEAT) --seed $(SEED) \
 	  --out $(REPO)/results/experiment$(if $(QUICK),_quick) $(if $(QUICK),--quick)
 
+# Retrains the committed detector on bag_sim data (see bag_detector_py/model_data/TRAINING.md).
+DETECTOR_DATA ?= $(REPO)/results/bag_detector_data
+train: build
+	$(ENV) rosrun bag_sim make_dataset --out $(DETECTOR_DATA)/pool_seed11 --count 700 --seed 11
+	$(ENV) rosrun bag_sim make_dataset --out $(DETECTOR_DATA)/test_seed12 --count 200 --seed 12
+	$(ENV) $(PY) -m bag_detector_py.simdata $(DETECTOR_DATA)/pool_seed11 $(DETECTOR_DATA)/train_loc0-5 --locations 0 1 2 3 4 5
+	$(ENV) rosrun bag_detector_py train --data $(DETECTOR_DATA)/train_loc0-5 --test $(DETECTOR_DATA)/test_seed12 \
+	  --log-dir $(DETECTOR_DATA)/run1 --epochs 45 --lr 1e-3 --lr-schedule cosine --max-minutes 34
+
 bench: build
-	CATKIN_DEVEL=$(CATKIN_DEVEL) $(ENV) $(PY) $(REPO)/scripts/bench.py
+	test -d $(DETECTOR_DATA)/test_seed12 || $(ENV) rosrun bag_sim make_dataset --out $(DETECTOR_DATA)/test_seed12 --count 200 --seed 12
+	DETECTOR_TEST=$(DETECTOR_DATA)/test_seed12 CATKIN_DEVEL=$(CATKIN_DEVEL) $(ENV) $(PY) $(REPO)/scripts/bench.py
 
 clean:
 	rm -rf $(CATKIN_BUILD) $(CATKIN_DEVEL) results/bench results/demo

@@ -23,6 +23,11 @@ def benches():
     if ik_bench.exists():
         yield ("ur5_suction_control: IK solve rate and time vs plain KDL",
                [str(ik_bench), "--n", "10000", "--seed", "1", "--json", str(OUT / "ik.json")])
+    detector_test = os.environ.get("DETECTOR_TEST", "")
+    if detector_test:
+        yield ("bag_detector_py: latency per stage and test mAP",
+               ["rosrun", "bag_detector_py", "bench", "--test", detector_test, "--threads", "1",
+                "--json", str(OUT / "detector.json")])
     render = SRC / "bag_sim/scripts/bench_render.py"
     if render.exists():
         yield ("bag_sim: 848x480 noisy scene render", [sys.executable, str(render)])

@@ -79,9 +79,20 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_core PRIVATE
     BAGPICK_DEFAULT_REAL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/real")
 
-  add_rostest(test/nodelets_pipeline.test ARGS cloud:=table_scene_mug_stereo_textured)
-  add_rostest(test/nodelets_pipeline.test ARGS cloud:=milk_cartoon_all_small_clorox)
+  # The real captures live beside the project (../shared/data/real or
+  # $BAGPICK_REAL_DATA), never in it; a clone without them skips these, saying why.
+  set(REAL_DATA "$ENV{BAGPICK_REAL_DATA}")
+  if(NOT REAL_DATA)
+    get_filename_component(REAL_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/real" ABSOLUTE)
+  endif()
+  if(EXISTS "${REAL_DATA}/table_scene_mug_stereo_textured.pcd")
+    add_rostest(test/nodelets_pipeline.test ARGS cloud:=table_scene_mug_stereo_textured)
+    add_rostest(test/nodelets_pipeline.test ARGS cloud:=milk_cartoon_all_small_clorox)
+    add_rostest(test/nodelets_yolo_box.test)
+  else()
+    message(WARNING "bag_perception: real captures not found in ${REAL_DATA}; "
+                    "skipping the real-capture rostests (set BAGPICK_REAL_DATA)")
+  endif()
   add_rostest(test/nodelets_bad_input.test)
-  add_rostest(test/nodelets_yolo_box.test)
   add_rostest(test/nodelets_seal_aware.test)
 endif()
