@@ -41,7 +41,8 @@ fi
 # and cv_bridge importable from the venv.
 PIP_REQS="$REPO_ROOT/docker/requirements.txt"
 pip_stamp="$STAMP_DIR/pip.$(md5sum "$PIP_REQS" | cut -c1-12)"
-if [ ! -x "$VENV/bin/python" ]; then
+if [ ! -x "$VENV/bin/python" ] || [ ! -x "$VENV/bin/pip" ]; then
+  rm -rf "$VENV" "$STAMP_DIR"/pip.*  # a venv cut short (no pip) is made anew
   /usr/bin/python3 -m venv --system-site-packages "$VENV"
 fi
 if [ ! -f "$pip_stamp" ]; then
