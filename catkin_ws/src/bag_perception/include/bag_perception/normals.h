@@ -31,7 +31,10 @@ struct SurfaceFeatures {
   pcl::search::KdTree<Point>::Ptr tree;      // built once, reused by the scoring
 };
 
-SurfaceFeatures computeSurfaceFeatures(const Cloud::ConstPtr& cloud, const NormalConfig& config);
+// with_small_planes: also the k-nearest curvature (only ASCC reads it; a third kd-tree
+// search per point that the other strategies need not pay for).
+SurfaceFeatures computeSurfaceFeatures(const Cloud::ConstPtr& cloud, const NormalConfig& config,
+                                       bool with_small_planes = true);
 
 // Eq. 2-3 on cloud[indices]: unit normal (sign arbitrary) and eq. 10 curvature.
 // Returns false when fewer than 3 points or the covariance is degenerate.

@@ -35,7 +35,8 @@ GraspResult computeCloudGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMode
     return result;
   }
   StageTimer timer(&result.timings);
-  const SurfaceFeatures features = computeSurfaceFeatures(bag_cloud, config.normals);
+  const SurfaceFeatures features =
+      computeSurfaceFeatures(bag_cloud, config.normals, config.strategy == Strategy::kAscc);
   timer.mark("normals");
   const PointScores scores =
       scorePoints(features, config.strategy, table.normal, config.scoring.query_radius);

@@ -19,7 +19,8 @@ std::string validate(const NormalConfig& c) {
   return err.str();
 }
 
-SurfaceFeatures computeSurfaceFeatures(const Cloud::ConstPtr& cloud, const NormalConfig& config) {
+SurfaceFeatures computeSurfaceFeatures(const Cloud::ConstPtr& cloud, const NormalConfig& config,
+                                       bool with_small_planes) {
   SurfaceFeatures features;
   features.points = cloud;
   features.tree.reset(new pcl::search::KdTree<Point>(false));
@@ -34,6 +35,7 @@ SurfaceFeatures computeSurfaceFeatures(const Cloud::ConstPtr& cloud, const Norma
   estimator.compute(*features.normals);
 
   if (!config.small_planes) return features;
+  if (!with_small_planes) return features;
   // ASCC's small planes: the same PCA over the k nearest points; only curvature is kept.
   NormalCloud small_planes;
   estimator.setRadiusSearch(0.0);

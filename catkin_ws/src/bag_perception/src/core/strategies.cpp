@@ -60,6 +60,9 @@ PointScores scorePoints(const SurfaceFeatures& features, Strategy strategy,
   const Cloud& cloud = *features.points;
   const NormalCloud& normals = *features.normals;
   const std::size_t n = cloud.size();
+  if (strategy == Strategy::kAscc && features.small_plane_curvature.size() != n) {
+    throw PerceptionError(ErrorCode::kBadConfig, "ascc needs features computed with small planes");
+  }
   const Eigen::Vector3f z_ref = table_normal.normalized();
   PointScores scores;
   scores.score.assign(n, std::numeric_limits<float>::quiet_NaN());
