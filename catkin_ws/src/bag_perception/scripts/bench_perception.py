@@ -43,21 +43,31 @@ def main():
              "Clouds: the real 640x480 captures, and the same captures nearest-pixel resampled.", "",
              "| cloud | resolution | strategy | C++ ms | Open3D ms | ratio | C++ stages (ms) |",
              "|---|---|---|---:|---:|---:|---|"]
-    rows = []
+    rows, extra = [], []
     for r in cpp:
-        other = o3d_by_key[(r["pcd"], r["strategy"])]
+        other = o3d_by_key.get((r["pcd"], r["strategy"]))
+        if other is None:  # strategies beyond the paper have no Open3D twin
+            extra.append(r)
+            continue
         ratio = other["total_median_ms"] / r["total_median_ms"]
         stages = ", ".join(f"{k} {v:.1f}" for k, v in r["stage_median_ms"].items())
         lines.append(f"| {r['cloud']} | {r['resolution']} | {r['strategy']} | {r['total_median_ms']:.1f} | "
                      f"{other['total_median_ms']:.1f} | {ratio:.1f}x | {stages} |")
         rows.append({**r, "open3d": other, "ratio": ratio})
+    if extra:
+        ne = {(r["pcd"]): r["total_median_ms"] for r in rows if r["strategy"] == "normal_error"}
+        lines += ["", "Other strategies (C++ only), per-frame time relative to normal_error on the same cloud:", "",
+                  "| cloud | resolution | strategy | keep fraction | C++ ms | x normal_error |", "|---|---|---|---:|---:|---:|"]
+        for r in extra:
+            lines.append(f"| {r['cloud']} | {r['resolution']} | {r['strategy']} | {r.get('keep_nearest_fraction', '')} | "
+                         f"{r['total_median_ms']:.1f} | {r['total_median_ms'] / ne[r['pcd']]:.2f} |")
     at_848 = [r for r in rows if r["resolution"] == "848x480"]
     worst_ms = max(r["total_median_ms"] for r in at_848)
     worst_ratio = min(r["ratio"] for r in rows)
     lines += ["", f"Goal at 848x480: < {GOAL_MS:.0f} ms median -> worst {worst_ms:.1f} ms "
                   f"({'met' if worst_ms < GOAL_MS else 'NOT met'}); >= {GOAL_RATIO:.0f}x Open3D -> worst ratio "
                   f"{worst_ratio:.1f}x ({'met' if worst_ratio >= GOAL_RATIO else 'NOT met'})."]
-    (out / "perception.json").write_text(json.dumps(rows, indent=2))
+    (out / "perception.json").write_text(json.dumps(rows + extra, indent=2))
     (out / "perception.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
