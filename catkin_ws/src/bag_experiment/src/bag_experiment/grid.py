@@ -11,7 +11,12 @@ ORIENTATIONS_DEG = (0, 90, 180, 270)
 TILTS_DEG = (0, 10, 20, 30)
 SIZES = ("small", "big")
 PAPER_STRATEGIES = ("yolo_box", "normal_error", "z_error", "ascc")
-SHORT = {"yolo_box": "YG", "normal_error": "NE", "z_error": "ZE", "ascc": "ASCC"}
+# Beyond the paper (issue 7): method -> (perception strategy, seal attempts per pick).
+BEYOND_METHODS = {"seal_aware": ("seal_aware", 1), "seal_aware+feedback": ("seal_aware", 3),
+                  "seal_aware+fusion": ("seal_aware_fused", 1), "seal_aware+fusion+feedback": ("seal_aware_fused", 3)}
+PAPER_METHODS = {s: (s, 1) for s in PAPER_STRATEGIES}
+SHORT = {"yolo_box": "YG", "normal_error": "NE", "z_error": "ZE", "ascc": "ASCC", "seal_aware": "SA",
+         "seal_aware+feedback": "SA+FB", "seal_aware+fusion": "SA+FU", "seal_aware+fusion+feedback": "SA+FU+FB"}
 
 
 @dataclass(frozen=True)

@@ -117,8 +117,8 @@ def fig11(rows, path):
             lo, hi = wilson_interval(k, n)
             p = k / n if n else 0.0
             rates.append(100 * p)
-            err_lo.append(100 * (p - lo))
-            err_hi.append(100 * (hi - p))
+            err_lo.append(max(0.0, 100 * (p - lo)))  # rounding can put lo a hair above p = 0
+            err_hi.append(max(0.0, 100 * (hi - p)))
         x = np.arange(len(strategies)) + (i - 0.5) * width
         ax.bar(x, rates, width, yerr=[err_lo, err_hi], capsize=3, label=f"{size} bag")
     ax.set_xticks(np.arange(len(strategies)))

@@ -10,7 +10,7 @@ import time
 import rospy
 import tf2_ros
 from bag_msgs.msg import GraspCandidates, SceneTruth
-from bag_msgs.srv import CheckGrasp, CheckGraspRequest, Pick
+from bag_msgs.srv import CheckGrasp, CheckGraspRequest, Pick, PickRanked
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import CameraInfo, Image, PointCloud2
 
@@ -54,11 +54,31 @@ class StrategyListener:
                     del d[k]
 
 
+def tool_pose_from_candidate(candidate, header):
+    """The controller's pose for a ranked candidate: +z into the surface (-normal), x the
+    bag frame's x (as bag_perception's grasp_pose)."""
+    import numpy as np
+    from scipy.spatial.transform import Rotation
+    q = candidate.orientation
+    bag = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
+    x, z = bag[:, 0], -bag[:, 1]
+    tool = Rotation.from_matrix(np.column_stack([x, np.cross(z, x), z])).as_quat()
+    pose = PoseStamped(header=header)
+    pose.pose.position = candidate.position
+    pose.pose.orientation.x, pose.pose.orientation.y, pose.pose.orientation.z, pose.pose.orientation.w = tool
+    return pose
+
+
 class TrialDriver:
-    def __init__(self, strategies, pick_service="/ur5/pick", oracle_service="/check_grasp", pose_timeout=10.0,
-                 width=848, height=480):
-        """strategies: {strategy name: Grasp nodelet name}."""
+    def __init__(self, strategies, methods=None, pick_service="/ur5/pick", oracle_service="/check_grasp",
+                 pose_timeout=10.0, width=848, height=480, fused=(), fusion_frames=1, frame_gap=0.3):
+        """strategies: {perception strategy: Grasp nodelet name}; methods: {method:
+        (perception strategy, seal attempts)}, default one attempt per strategy. Strategies
+        in `fused` answer the last of `fusion_frames` frames sent `frame_gap` s apart."""
         self.listeners = {s: StrategyListener(s, n) for s, n in strategies.items()}
+        self.methods = methods or {s: (s, 1) for s in strategies}
+        self.fused, self.fusion_frames, self.frame_gap = set(fused), fusion_frames, frame_gap
+        self.sent_at = {}
         self.pose_timeout = pose_timeout
         self.cam = d435(width, height)
         self.pubs = {topic: rospy.Publisher(topic, PointCloud2 if topic == ros_io.TOPICS["points"] else
@@ -72,6 +92,8 @@ class TrialDriver:
         rospy.wait_for_service(pick_service, timeout=60.0)
         rospy.wait_for_service(oracle_service, timeout=60.0)
         self.pick = rospy.ServiceProxy(pick_service, Pick)
+        ranked = pick_service.rsplit("/", 1)[0] + "/pick_ranked"
+        self.pick_ranked = rospy.ServiceProxy(ranked, PickRanked) if any(a > 1 for _, a in self.methods.values()) else None
         self.oracle = rospy.ServiceProxy(oracle_service, CheckGrasp)
 
     def wait_for_oracle_scene(self, scene_id, timeout=30.0):
@@ -106,14 +128,18 @@ class TrialDriver:
     def publish_scene(self, scene_id, scene, frame):
         self.truth_pub.publish(ros_io.truth_msg(scene, scene_id, rospy.Time.now().to_sec()))
         self.wait_for_oracle_scene(scene_id)
+        return self.publish_frame(frame)
+
+    def publish_frame(self, frame):
         stamp = rospy.Time.now()
         msgs = ros_io.frame_msgs(frame, stamp.to_sec())
         t_sent = time.monotonic()
         for topic, msg in msgs.items():
             self.pubs[topic].publish(msg)
+        self.sent_at[stamp.to_nsec()] = t_sent
         return stamp.to_nsec(), t_sent
 
-    def collect_poses(self, keys, t_sent, use_arrival=False):
+    def collect_poses(self, keys, t_sent, use_arrival=False, keys_for=None):
         """Waits until every strategy answered one of the frame stamps `keys` (or timeout).
         Returns {strategy: (pose, candidates, latency_ms)} with None for no answer.
         Latency runs from t_sent, just before this driver published the frame; for
@@ -124,11 +150,11 @@ class TrialDriver:
             for s, listener in self.listeners.items():
                 if s in results:
                     continue
-                for key in keys:
+                for key in (keys_for or {}).get(s, keys):
                     pose, cands, arrival = listener.get(key)
                     if pose is None:
                         continue
-                    latency = None if use_arrival else 1000.0 * (arrival - t_sent)
+                    latency = None if use_arrival else 1000.0 * (arrival - self.sent_at.get(key, t_sent))
                     # Pose and candidates travel on two topics; wait for both.
                     if cands is not None:
                         results[s] = (pose, cands, latency)
@@ -144,21 +170,26 @@ class TrialDriver:
 
     def pick_each(self, answers, row_base):
         rows = []
-        for strategy, answer in answers.items():
-            row = dict(row_base, strategy=strategy)
+        for method, (strategy, attempts) in self.methods.items():
+            answer = answers.get(strategy)
+            row = dict(row_base, strategy=method)
             if answer is None:
                 row.update(success=False, cause="no_grasp", oracle_cause="no_grasp",
-                           detail="no grasp pose from perception in time",
-                           attempts=0)
+                           detail="no grasp pose from perception in time", attempts=0)
+                rows.append(row)
+                continue
+            pose, cands, latency = answer
+            if attempts > 1 and cands is not None and cands.candidates:
+                grasps = [tool_pose_from_candidate(c, cands.header) for c in cands.candidates]
+                result = self.pick_ranked(grasps=grasps, max_seal_attempts=attempts).result
             else:
-                pose, _, latency = answer
                 result = self.pick(grasp=pose, fallbacks=[]).result
-                p, q = pose.pose.position, pose.pose.orientation
-                row.update(success=result.success, cause=result.cause, detail=result.detail,
-                           oracle_cause=oracle_cause(result),
-                           x=p.x, y=p.y, z=p.z, qx=q.x, qy=q.y, qz=q.z, qw=q.w,
-                           perception_latency_ms=None if latency is None else round(latency, 1), cycle_time_s=round(result.cycle_time, 2),
-                           attempts=result.attempts)
+            p, q = pose.pose.position, pose.pose.orientation
+            row.update(success=result.success, cause=result.cause, detail=result.detail,
+                       oracle_cause=oracle_cause(result),
+                       x=p.x, y=p.y, z=p.z, qx=q.x, qy=q.y, qz=q.z, qw=q.w,
+                       perception_latency_ms=None if latency is None else round(latency, 1),
+                       cycle_time_s=round(result.cycle_time, 2), attempts=result.attempts)
             rows.append(row)
         return rows
 
@@ -167,9 +198,16 @@ class TrialDriver:
         scene = build_scene(spec)
         frame = render(scene, self.cam, seed=trial.seed)
         key, t_sent = self.publish_scene(trial.scene_id, scene, frame)
-        answers = self.collect_poses([key], t_sent)
+        keys = [key]
+        # Fused strategies need several noisy views of the same static scene.
+        for i in range(1, self.fusion_frames if self.fused else 1):
+            time.sleep(self.frame_gap)
+            keys.append(self.publish_frame(render(scene, self.cam, seed=trial.seed * 1000 + i))[0])
+        keys_for = {s: [keys[-1]] if s in self.fused else [key] for s in self.listeners}
+        answers = self.collect_poses([key], t_sent, keys_for=keys_for)
         for listener in self.listeners.values():
-            listener.forget_before(key)
+            listener.forget_before(keys[-1] + 1)
+        self.sent_at.clear()
         rows = self.pick_each(answers, dict(trial.as_dict(), scene_id=trial.scene_id))
         return rows, dict(frame=frame, scene=scene, answers=answers)
 

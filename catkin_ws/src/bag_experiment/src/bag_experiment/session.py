@@ -8,7 +8,13 @@ import sys
 import time
 from pathlib import Path
 
-STRATEGY_NODES = {"yolo_box": "grasp_yg", "normal_error": "grasp_ne", "z_error": "grasp_ze", "ascc": "grasp_ascc"}
+STRATEGY_NODES = {"yolo_box": "grasp_yg", "normal_error": "grasp_ne", "z_error": "grasp_ze", "ascc": "grasp_ascc",
+                  "seal_aware": "grasp_sa", "seal_aware_fused": "grasp_sa_fused"}
+# Beyond the paper (issue 7): seal_aware reads every above-table voxel (keep 1.0), once
+# from single frames and once from FUSION_FRAMES fused frames, through Preprocess nodelets of its own.
+FUSION_FRAMES = 5
+BEYOND_PREPROCESS = {"seal_aware": ("preprocess_all", []),
+                     "seal_aware_fused": ("preprocess_fused", [f"_fusion_frames:={FUSION_FRAMES}"])}
 
 
 def session_commands(strategies, time_scale):
@@ -21,6 +27,14 @@ def session_commands(strategies, time_scale):
     ]
     for strategy in strategies:
         node = STRATEGY_NODES.get(strategy, f"grasp_{strategy}")
+        if strategy in BEYOND_PREPROCESS:
+            pre, extra = BEYOND_PREPROCESS[strategy]
+            cmds.append((pre, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Preprocess", "perception_manager",
+                               f"__name:={pre}", "_keep_nearest_fraction:=1.0", *extra]))
+            cmds.append((node, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Grasp", "perception_manager",
+                                f"__name:={node}", "_strategy:=seal_aware",
+                                f"preprocess/bag_cloud:=/{pre}/bag_cloud", f"preprocess/table:=/{pre}/table"]))
+            continue
         cmds.append((node, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Grasp", "perception_manager",
                             f"__name:={node}", f"_strategy:={strategy}"]))
     if "yolo_box" in strategies:
