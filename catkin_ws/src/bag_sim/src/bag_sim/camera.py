@@ -33,6 +33,7 @@ class Camera:
     parent_frame: str = "base_link"
     link_frame: str = "camera_link"
     _dirs: np.ndarray = None
+    _world_rays: tuple = None
 
     @property
     def K(self):
@@ -45,6 +46,20 @@ class Camera:
             self._dirs = np.stack([(u - self.cx) / self.fx, (v - self.cy) / self.fy,
                                    np.ones_like(u)], -1)
         return self._dirs
+
+    def world_rays(self):
+        """(camera-frame float32 dirs (N,3), base_link dirs, unit view dirs), cached for
+        the current pose: ~18 ms per 848x480 frame that only a camera move changes."""
+        key = self.T_base_opt.tobytes()
+        if self._world_rays is None or self._world_rays[0] != key:
+            R32 = self.T_base_opt[:3, :3].astype(np.float32)
+            dirs_c = self.ray_dirs().reshape(-1, 3).astype(np.float32)
+            dirs_w = dirs_c @ R32.T
+            view = dirs_w / np.sqrt(np.einsum("ij,ij->i", dirs_w, dirs_w))[:, None]
+            for a in (dirs_c, dirs_w, view):
+                a.flags.writeable = False
+            self._world_rays = (key, dirs_c, dirs_w, view)
+        return self._world_rays[1:]
 
     def noise_sigma(self, z):
         """Intel's depth RMS at depth z (m)."""
@@ -269,12 +284,10 @@ def _clean_frame(scene, cam, shadows):
     H, W = cam.height, cam.width
     R, o = cam.T_base_opt[:3, :3], cam.T_base_opt[:3, 3]
     R32 = R.astype(np.float32)
-    dirs_c = cam.ray_dirs().reshape(-1, 3).astype(np.float32)
-    dirs_w = dirs_c @ R32.T
+    dirs_c, dirs_w, view = cam.world_rays()
     t, prim, uv, hit = _cast(scene, o, dirs_w)
     N = H * W
     loc = scene.location
-    view = dirs_w / np.sqrt(np.einsum("ij,ij->i", dirs_w, dirs_w))[:, None]
     pts_w = o.astype(np.float32) + dirs_w * np.where(hit, t, 0)[:, None]
     col = np.empty((N, 3), np.float32)
     col[:] = np.asarray(loc["table"], np.float32) * 0.2
