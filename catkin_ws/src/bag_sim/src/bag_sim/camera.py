@@ -291,7 +291,9 @@ def _clean_frame(scene, cam, shadows):
     pts_w = o.astype(np.float32) + dirs_w * np.where(hit, t, 0)[:, None]
     col = np.empty((N, 3), np.float32)
     col[:] = np.asarray(loc["table"], np.float32) * 0.2
-    hi = np.nonzero(hit)[0]
+    # Usually every ray hits (the table fills the view): a slice then avoids copying
+    # each per-pixel array through an index list of all 400k pixels.
+    hi = slice(None) if hit.all() else np.nonzero(hit)[0]
     c, n_w, obj_h, part_h = _shade(scene, loc, prim[hi], uv[hi], pts_w[hi], view[hi], shadows)
     oa = _obj_arrays(scene)
     col[hi] = c
