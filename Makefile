@@ -57,9 +57,11 @@ demo: build
 # The paper's 464-trial protocol through the nodes; QUICK=1 for a reduced grid, REPEAT=N.
 REPEAT ?= 1
 SEED ?= 0
+# Then (not with QUICK) issue 7's multi-bag run: 50 tables of 2-4 bags cleared one by one.
 experiment: build
 	$(ENV) rosrun bag_experiment run_session experiment --repeat $(REPEAT) --seed $(SEED) \
 	  --out $(REPO)/results/experiment$(if $(QUICK),_quick) $(if $(QUICK),--quick)
+	$(if $(QUICK),,$(ENV) rosrun bag_experiment run_session multibag --count 50 --out $(REPO)/results/experiment/multibag)
 
 # Retrains the committed detector on bag_sim data (see bag_detector_py/model_data/TRAINING.md).
 DETECTOR_DATA ?= $(REPO)/results/bag_detector_data

@@ -69,3 +69,12 @@ def test_oracle_cause_parsing():
     assert oracle_cause(failed) == "seam"
     assert oracle_cause(SimpleNamespace(success=False, cause="unreachable", detail="no IK")) == "unreachable"
     assert oracle_cause(SimpleNamespace(success=True, cause="", detail="")) == ""
+
+
+def test_multibag_grid_mixes_two_to_four_bags():
+    from bag_experiment.grid import multibag_grid
+    scenes = multibag_grid(50)
+    assert len(scenes) == 50
+    assert {t.n_bags for t in scenes} == {2, 3, 4}
+    assert sum(t.n_bags for t in scenes) == 17 * 2 + 17 * 3 + 16 * 4
+    assert len({t.seed for t in scenes}) == 50

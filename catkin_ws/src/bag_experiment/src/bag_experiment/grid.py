@@ -75,3 +75,24 @@ def scene_spec(trial, colour="red"):
     from bag_sim.scene import random_spec
     return random_spec(trial.seed, size=trial.size, tilt_deg=trial.tilt_deg,
                        orientation_deg=trial.orientation_deg, colour=colour, random_tilt=trial.random)
+
+
+@dataclass(frozen=True)
+class MultiBagTrial:
+    """A table with 2-4 bags of mixed sizes, cleared one bag after another."""
+    n_bags: int
+    seed: int
+
+    @property
+    def scene_id(self):
+        return f"multi{self.n_bags}_s{self.seed:06d}"
+
+
+def multibag_grid(count=50, base_seed=500000):
+    """`count` scenes, 2, 3 and 4 bags in turn, each from its own seed."""
+    return [MultiBagTrial(2 + k % 3, base_seed + k) for k in range(count)]
+
+
+def multibag_spec(trial, colour="red"):
+    from bag_sim.scene import random_spec
+    return random_spec(trial.seed, n_bags=trial.n_bags, sizes=SIZES, colour=colour, support="table")

@@ -18,7 +18,7 @@ from bag_sim import ros_io
 from bag_sim.camera import d435, render
 from bag_sim.scene import build_scene
 
-from .grid import scene_spec
+from .grid import multibag_spec, scene_spec
 from .report import oracle_cause
 
 TRUTH_TOPIC = "/scene_truth"
@@ -168,9 +168,11 @@ class TrialDriver:
             results.setdefault(s, answer)
         return {s: results.get(s) for s in self.listeners}
 
-    def pick_each(self, answers, row_base):
+    def pick_each(self, answers, row_base, only=None):
         rows = []
         for method, (strategy, attempts) in self.methods.items():
+            if only is not None and method != only:
+                continue
             answer = answers.get(strategy)
             row = dict(row_base, strategy=method)
             if answer is None:
@@ -210,6 +212,46 @@ class TrialDriver:
         self.sent_at.clear()
         rows = self.pick_each(answers, dict(trial.as_dict(), scene_id=trial.scene_id))
         return rows, dict(frame=frame, scene=scene, answers=answers)
+
+    def perceive(self, scene_id, scene, strategy, seed):
+        """One perception of `scene` by `strategy` (its fused frames included)."""
+        key, t_sent = self.publish_scene(scene_id, scene, render(scene, self.cam, seed=seed))
+        keys = [key]
+        for i in range(1, self.fusion_frames if strategy in self.fused else 1):
+            time.sleep(self.frame_gap)
+            keys.append(self.publish_frame(render(scene, self.cam, seed=seed * 1000 + i))[0])
+        answer = self.collect_poses([key], t_sent, keys_for={s: [keys[-1]] for s in self.listeners})[strategy] \
+            if strategy in self.fused else self.collect_poses([key], t_sent)[strategy]
+        for listener in self.listeners.values():
+            listener.forget_before(keys[-1] + 1)
+        self.sent_at.clear()
+        return answer
+
+    def clear_table(self, trial, method, max_picks_per_bag=2):
+        """Picks the bags of a multi-bag scene one after another with `method`, perceiving
+        anew after each pick, until the table is empty, perception finds nothing, or
+        max_picks_per_bag * n_bags picks were tried. A picked bag leaves the scene (the
+        one whose centre of mass is nearest the grasp); a failed pick leaves it as it was."""
+        import numpy as np
+        strategy, attempts = self.methods[method]
+        spec = multibag_spec(trial)
+        picks = []
+        for k in range(max_picks_per_bag * trial.n_bags):
+            if not spec["bags"]:
+                break
+            scene = build_scene(spec)
+            scene_id = f"{trial.scene_id}_k{k}"
+            answer = self.perceive(scene_id, scene, strategy, seed=trial.seed * 10 + k)
+            if answer is None:
+                break
+            row = self.pick_each({strategy: answer}, dict(scene_id=scene_id), only=method)[0]
+            row.update(n_bags=trial.n_bags, bags_left=len(spec["bags"]), pick=k)
+            picks.append(row)
+            if row["success"]:
+                grasp = np.array([row["x"], row["y"]])
+                nearest = int(np.argmin([np.linalg.norm(b.com_world[:2] - grasp) for b in scene.bags]))
+                spec = dict(spec, bags=[b for i, b in enumerate(spec["bags"]) if i != nearest])
+        return picks, len(spec["bags"])
 
     def run_rosbag(self, bag_path, rosbag_args=()):
         """Replays one recorded scene with `rosbag play` and picks it with every strategy."""
