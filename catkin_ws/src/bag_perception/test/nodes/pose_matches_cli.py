@@ -29,6 +29,16 @@ def rotation_angle_deg(a, b):
     return math.degrees(math.acos(max(-1.0, min(1.0, cos))))
 
 
+def camera_to_base(timeout=20.0):
+    """(rotation, translation) of the static camera TF: camera-frame p -> R p + t in base_link."""
+    buffer = tf2_ros.Buffer()
+    tf2_ros.TransformListener(buffer)
+    tf = buffer.lookup_transform("base_link", "camera_color_optical_frame", rospy.Time(0),
+                                 rospy.Duration(timeout)).transform
+    rot = quat_to_matrix(tf.rotation.w, tf.rotation.x, tf.rotation.y, tf.rotation.z)
+    return rot, np.array([tf.translation.x, tf.translation.y, tf.translation.z])
+
+
 def cli_result(cloud_path, strategy):
     out = subprocess.run(["rosrun", "bag_perception", "grasp_cli", "--strategy", strategy, cloud_path],
                          check=True, capture_output=True, text=True).stdout
@@ -39,12 +49,7 @@ class PoseMatchesCli(unittest.TestCase):
     def test_each_strategy_matches_cli(self):
         cloud_path = rospy.get_param("~cloud_path")
         nodes = rospy.get_param("~grasp_nodes")
-        buffer = tf2_ros.Buffer()
-        tf2_ros.TransformListener(buffer)
-        tf = buffer.lookup_transform("base_link", "camera_color_optical_frame", rospy.Time(0),
-                                     rospy.Duration(20.0)).transform
-        rot = quat_to_matrix(tf.rotation.w, tf.rotation.x, tf.rotation.y, tf.rotation.z)
-        trans = np.array([tf.translation.x, tf.translation.y, tf.translation.z])
+        rot, trans = camera_to_base()
         for node in nodes:
             with self.subTest(node=node):
                 pose = rospy.wait_for_message(node + "/grasp_pose", PoseStamped, timeout=40.0)

@@ -9,22 +9,16 @@ import unittest
 import numpy as np
 import rospy
 import rostest
-import tf2_ros
 from geometry_msgs.msg import PoseStamped
 from bag_msgs.msg import GraspCandidates, SealAwareCandidates
 
-from pose_matches_cli import quat_to_matrix, rotation_angle_deg
+from pose_matches_cli import camera_to_base, quat_to_matrix, rotation_angle_deg
 
 
 class SealTermsMatchCli(unittest.TestCase):
     def test_seal_aware_matches_cli(self):
         cloud_path = rospy.get_param("~cloud_path")
-        buffer = tf2_ros.Buffer()
-        tf2_ros.TransformListener(buffer)
-        tf = buffer.lookup_transform("base_link", "camera_color_optical_frame", rospy.Time(0),
-                                     rospy.Duration(20.0)).transform
-        rot = quat_to_matrix(tf.rotation.w, tf.rotation.x, tf.rotation.y, tf.rotation.z)
-        trans = np.array([tf.translation.x, tf.translation.y, tf.translation.z])
+        rot, trans = camera_to_base()
         pose = rospy.wait_for_message("grasp_sa/grasp_pose", PoseStamped, timeout=40.0)
         candidates = rospy.wait_for_message("grasp_sa/candidates", GraspCandidates, timeout=10.0)
         terms = rospy.wait_for_message("grasp_sa/seal_terms", SealAwareCandidates, timeout=10.0)

@@ -9,13 +9,12 @@ import unittest
 import numpy as np
 import rospy
 import rostest
-import tf2_ros
 from bag_msgs.msg import BoundingBox, BoundingBoxes
 from geometry_msgs.msg import PoseStamped
 from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import PointCloud2
 
-from pose_matches_cli import quat_to_matrix, rotation_angle_deg
+from pose_matches_cli import camera_to_base, quat_to_matrix, rotation_angle_deg
 
 BOX = (250, 150, 390, 300)
 
@@ -67,12 +66,8 @@ class YoloBoxMatchesCli(unittest.TestCase):
             ["rosrun", "bag_perception", "grasp_cli", "--strategy", "yolo_box", "--box",
              ",".join(map(str, BOX)), rospy.get_param("~cloud_path")],
             check=True, capture_output=True, text=True).stdout)["grasp"]
-        buffer = tf2_ros.Buffer()
-        tf2_ros.TransformListener(buffer)
-        tf = buffer.lookup_transform("base_link", "camera_color_optical_frame", rospy.Time(0),
-                                     rospy.Duration(10.0)).transform
-        rot = quat_to_matrix(tf.rotation.w, tf.rotation.x, tf.rotation.y, tf.rotation.z)
-        expected_p = rot @ np.array(cli["position"]) + [tf.translation.x, tf.translation.y, tf.translation.z]
+        rot, trans = camera_to_base(10.0)
+        expected_p = rot @ np.array(cli["position"]) + trans
         q = cli["approach_quaternion"]
         expected_r = rot @ quat_to_matrix(q["w"], q["x"], q["y"], q["z"])
         pose = good[-1].pose
