@@ -116,13 +116,36 @@ TEST(SealAwareBoundary, ValidOnlyWhereTheFootprintFitsInsideTheOutline) {
   EXPECT_LT(r.candidates.front().position.head<2>().norm(), 0.004f);
   EXPECT_LT(r.terms.front().moment_arm, 0.004f);
   EXPECT_NEAR(r.candidates.front().normal.z(), -1.0f, 1e-3f);
-  for (std::size_t k = 1; k < r.terms.size(); ++k) {
-    if (r.terms[k].valid) EXPECT_LE(r.terms[k - 1].total, r.terms[k].total);
+  // The list is spread: valid entries up to the first one closer than min_separation to
+  // an earlier entry are pairwise apart; without the spread it is in score order.
+  std::size_t apart = 0;
+  while (apart < r.terms.size() && r.terms[apart].valid) {
+    bool far = true;
+    for (std::size_t j = 0; j < apart; ++j)
+      far = far && (r.candidates[j].position - r.candidates[apart].position).norm() >= 0.015f;
+    if (!far) break;
+    ++apart;
   }
-  // The default 10 mm lattice: a quarter of the candidates, the same best point.
-  const bp::SealAwareResult lattice = run(cloud, bp::SealAwareConfig());
+  EXPECT_GT(apart, 10u);
+  for (std::size_t k = 1; k < apart; ++k) EXPECT_LE(r.terms[k - 1].total, r.terms[k].total);
+  bp::SealAwareConfig unspread = everyPoint();
+  unspread.min_separation = 0.0;
+  const bp::SealAwareResult ordered = run(cloud, unspread);
+  for (std::size_t k = 1; k < ordered.terms.size(); ++k) {
+    if (ordered.terms[k].valid) EXPECT_LE(ordered.terms[k - 1].total, ordered.terms[k].total);
+  }
+  // The 10 mm lattice alone: a quarter of the candidates, the same best point.
+  bp::SealAwareConfig coarse;
+  coarse.refine_candidates = 0;
+  const bp::SealAwareResult lattice = run(cloud, coarse);
   EXPECT_NEAR(static_cast<double>(lattice.candidates.size()) / cloud->size(), 0.25, 0.03);
   EXPECT_LT(lattice.candidates.front().position.head<2>().norm(), 0.004f);
+  // With the default refinement: the points around the 8 best lattice nodes join (up to
+  // the 3x3 cells around each, the node itself already counted).
+  const bp::SealAwareResult refined = run(cloud, bp::SealAwareConfig());
+  EXPECT_GT(refined.candidates.size(), lattice.candidates.size());
+  EXPECT_LE(refined.candidates.size(), lattice.candidates.size() + 8u * 12u);
+  EXPECT_LT(refined.candidates.front().position.head<2>().norm(), 0.004f);
 }
 
 TEST(SealAwareRim, CylinderRimDeviationMatchesTheClosedForm) {
@@ -150,6 +173,29 @@ TEST(SealAwareRim, CylinderRimDeviationMatchesTheClosedForm) {
   EXPECT_LT(std::acos(std::min(1.0f, -rim.plane_normal.z())), 1e-3f);
 }
 
+TEST(SealAwareRim, DomeSealsOnItsRimAndRisesInside) {
+  // Cup on top of a sphere of radius Rs: every rim point at rho = R lies in one plane, so
+  // the rim deviation is ~0 even over the full 8 mm annulus (its points lie at heights
+  // from -(R-band)^2/2Rs to -(R+band)^2/2Rs); the crest rises R^2 / (2 Rs) above it.
+  const float Rs = 0.08f;
+  const auto cloud = heightField(-0.05f, 0.05f, -0.05f, 0.05f, 0.001f, [&](float x, float y) {
+    return std::sqrt(Rs * Rs - x * x - y * y) - Rs;
+  });
+  const bp::SealAwareConfig config;  // 4 mm band, 24 bins
+  std::vector<int> all(cloud->size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const bp::RimProjection rim =
+      bp::projectRim(*cloud, all, Eigen::Vector3f(0.0f, 0.0f, kTableZ), Eigen::Vector3f(0, 0, -1), config);
+  const float R = 0.025f;
+  EXPECT_LT(rim.max_deviation, 0.0001f);
+  EXPECT_LT(rim.perimeter_stretch, 0.001f);
+  // The interior cells' means: the inner ring (rho < 10.5 mm) lies 0.2-0.7 mm below the crest.
+  const float crest = R * R / (2.0f * Rs);  // 3.9 mm
+  EXPECT_LT(rim.interior_rise, crest);
+  EXPECT_GT(rim.interior_rise, crest - 0.0008f);
+  EXPECT_FLOAT_EQ(rim.coverage, 1.0f);
+}
+
 TEST(SealAwareRim, TiltedPlaneGivesItsNormalAndHolesCount) {
   // A plane tilted 20 deg about x; a 12 mm hole at the centre empties the whole inner ring
   // (radius (R - band) / 2 = 10.5 mm): half of the 16 interior cells.
@@ -171,27 +217,30 @@ TEST(SealAwareRim, TiltedPlaneGivesItsNormalAndHolesCount) {
     const Eigen::Vector3f truth = Eigen::Vector3f(0.0f, -std::sin(tilt), -std::cos(tilt));
     EXPECT_LT(std::acos(std::min(1.0f, rim.plane_normal.dot(truth))), 1e-3f) << rim.plane_normal.transpose();
     EXPECT_LT(rim.max_deviation, 1e-5f);
+    // Projected along the table normal the rim lands on the slope: between the 24 bins the
+    // chord grows by up to 1 / cos(20 deg) - 1 = 6.4 % (a cup on this axis stretches so).
+    EXPECT_NEAR(rim.perimeter_stretch, 1.0f / std::cos(tilt) - 1.0f, 0.004f);
     EXPECT_FLOAT_EQ(rim.coverage, 1.0f);
     EXPECT_FLOAT_EQ(rim.hole_fraction, with_hole ? 0.5f : 0.0f);
   }
 }
 
 TEST(SealAwarePorts, FlangeAndPortEndAreRejected) {
-  // A frozen-bag-like height field: body 160 x 100 mm, flat top 30 mm above the table,
-  // a 10 mm seam flange around it at 12 mm and a 30 mm port flange at +x carrying two
+  // A frozen-bag-like height field: body 160 x 100 mm, flat top 35 mm above the table,
+  // a 10 mm seam flange around it at 8 mm and a 30 mm port flange at +x carrying two
   // port tubes (radius 4 mm along x). Flat and parallel to the table, like the paper's
   // port failures; the outline alone would accept the port end.
   const float bx = 0.08f, by = 0.05f;
   auto h = [&](float x, float y) {
-    if (std::abs(x) <= bx && std::abs(y) <= by) return 0.030f;
+    if (std::abs(x) <= bx && std::abs(y) <= by) return 0.035f;
     if (x > bx && x <= bx + 0.030f && std::abs(y) <= by + 0.010f) {
       for (float yp : {-0.02f, 0.02f}) {
         const float dy = y - yp;
-        if (std::abs(dy) < 0.004f) return 0.012f + std::sqrt(0.004f * 0.004f - dy * dy);
+        if (std::abs(dy) < 0.004f) return 0.008f + std::sqrt(0.004f * 0.004f - dy * dy);
       }
-      return 0.012f;
+      return 0.008f;
     }
-    if (std::abs(x) <= bx + 0.010f && std::abs(y) <= by + 0.010f) return 0.012f;
+    if (std::abs(x) <= bx + 0.010f && std::abs(y) <= by + 0.010f) return 0.008f;
     return std::numeric_limits<float>::quiet_NaN();
   };
   const auto cloud = heightField(-0.10f, 0.12f, -0.07f, 0.07f, 0.005f, h);
@@ -281,9 +330,13 @@ TEST(SealAwareSupport, PlatformUnderTheBagIsRemoved) {
   }
   ASSERT_FALSE(r.candidates.empty());
   EXPECT_TRUE(r.terms.front().valid) << r.terms.front().reasons;
-  // On the body top, facing along the platform normal: a 30 deg approach.
+  // On the body top, whose normal is the platform's (30 deg off the table normal); the
+  // approach is that normal turned toward the table normal by max_approach_tilt.
   EXPECT_NEAR(n.dot(r.candidates.front().position - origin), 0.03f, 1e-3f);
-  EXPECT_NEAR(r.terms.front().approach_angle, tilt, 0.02f);
+  const float turn = static_cast<float>(bp::SealAwareConfig().max_approach_tilt);
+  EXPECT_NEAR(r.terms.front().approach_angle, tilt - turn, 0.02f);
+  EXPECT_NEAR(r.terms.front().support_angle, turn, 0.02f);
+  EXPECT_NEAR(std::acos(r.candidates.front().normal.dot(n)), turn, 0.02f);
 }
 
 TEST(SealAwareBadInput, TooSmallForTheCupGivesRankedRejections) {

@@ -41,6 +41,8 @@ nlohmann::json toJson(const SealAwareTerms& t) {
           {"rim_coverage", finite(t.rim_coverage)},
           {"rim_rms", finite(t.rim_rms)},
           {"rim_max_deviation", finite(t.rim_max_deviation)},
+          {"perimeter_stretch", finite(t.perimeter_stretch)},
+          {"support_angle", finite(t.support_angle)},
           {"hole_fraction", finite(t.hole_fraction)},
           {"interior_rise", finite(t.interior_rise)},
           {"approach_angle", finite(t.approach_angle)},

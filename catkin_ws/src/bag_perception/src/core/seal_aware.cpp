@@ -14,6 +14,8 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <pcl/search/kdtree.h>
+
 #include "bag_perception/stage_timer.h"
 
 namespace bag_perception {
@@ -146,7 +148,7 @@ std::vector<unsigned char> fillEnclosed(std::vector<unsigned char> m, int w, int
 // a plane holding a large part of the cluster with (almost) everything else on its
 // camera side. Returns the largest cluster of what lies above it, or the input.
 Cloud::ConstPtr removeSupport(const Cloud::ConstPtr& cloud, const Eigen::Vector3f& viewpoint,
-                              const SealAwareConfig& config, bool* removed) {
+                              const SealAwareConfig& config, bool* removed, Eigen::Vector3f* support_normal) {
   *removed = false;
   if (cloud->size() < 50) return cloud;
   // RANSAC on every 4th point (a support is large); inliers counted on all.
@@ -205,6 +207,7 @@ Cloud::ConstPtr removeSupport(const Cloud::ConstPtr& cloud, const Eigen::Vector3
   for (int i : largest->indices) out->push_back(rest->points[i]);
   out->header = cloud->header;
   *removed = true;
+  *support_normal = plane.normal;
   return out;
 }
 
@@ -303,6 +306,24 @@ PlaneGrid buildGrid(const Cloud& cloud, const PlaneModel& table, const Eigen::Ve
   return g;
 }
 
+// Least-squares plane normal of the points (smallest covariance eigenvector), oriented
+// like `toward`; `toward` itself when there are too few points.
+Eigen::Vector3f neighbourhoodNormal(const Cloud& cloud, const std::vector<int>& indices, const Eigen::Vector3f& toward) {
+  if (indices.size() < 3) return toward;
+  Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+  for (int i : indices) mean += cloud.points[i].getVector3fMap();
+  mean /= static_cast<float>(indices.size());
+  Eigen::Matrix3f cov = Eigen::Matrix3f::Zero();
+  for (int i : indices) {
+    const Eigen::Vector3f d = cloud.points[i].getVector3fMap() - mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(cov);
+  Eigen::Vector3f n = eig.eigenvectors().col(0);
+  if (!n.allFinite()) return toward;
+  return n.dot(toward) < 0 ? Eigen::Vector3f(-n) : n;
+}
+
 bool insideBox(const BoxPrior& prior, const Eigen::Vector3f& p, float radius) {
   if (!(p.z() > 0.0f)) return false;
   const float u = prior.fx * p.x() / p.z() + prior.cx;
@@ -326,20 +347,30 @@ std::string validate(const SealAwareConfig& c) {
     err << "seal_body_drop must be in (0, 0.2] m, got " << c.body_drop;
   else if (c.candidate_stride < 1 || c.candidate_stride > 10)
     err << "seal_candidate_stride must be in [1, 10], got " << c.candidate_stride;
+  else if (c.refine_candidates < 0 || c.refine_candidates > 1000)
+    err << "seal_refine_candidates must be in [0, 1000], got " << c.refine_candidates;
   else if (c.rim_bins < 4 || c.rim_bins > 360)
     err << "seal_rim_bins must be in [4, 360], got " << c.rim_bins;
   else if (!(c.rim_band > 0.0 && c.rim_band < c.cup_radius))
     err << "seal_rim_band must be in (0, seal_cup_radius) m, got " << c.rim_band;
   else if (!(c.min_rim_coverage >= 0.0 && c.min_rim_coverage <= 1.0))
     err << "seal_min_rim_coverage must be in [0, 1], got " << c.min_rim_coverage;
-  else if (!(c.max_rim_rms > 0.0))
-    err << "seal_max_rim_rms must be > 0 m, got " << c.max_rim_rms;
+  else if (!(c.max_rim_deviation > 0.0))
+    err << "seal_max_rim_deviation must be > 0 m, got " << c.max_rim_deviation;
+  else if (!(c.max_perimeter_stretch > 0.0))
+    err << "seal_max_perimeter_stretch must be > 0, got " << c.max_perimeter_stretch;
+  else if (!(c.min_separation >= 0.0 && c.min_separation <= 0.2))
+    err << "seal_min_separation must be in [0, 0.2] m, got " << c.min_separation;
   else if (!(c.max_interior_rise > 0.0))
     err << "seal_max_interior_rise must be > 0 m, got " << c.max_interior_rise;
   else if (!(c.max_hole_fraction >= 0.0 && c.max_hole_fraction <= 1.0))
     err << "seal_max_hole_fraction must be in [0, 1], got " << c.max_hole_fraction;
   else if (!(c.max_approach_angle > 0.0 && c.max_approach_angle <= M_PI / 2))
     err << "seal_max_approach_angle must be in (0, pi/2] rad, got " << c.max_approach_angle;
+  else if (!(c.max_approach_tilt >= 0.0 && c.max_approach_tilt <= 0.5))
+    err << "seal_max_approach_tilt must be in [0, 0.5] rad, got " << c.max_approach_tilt;
+  else if (!(c.max_support_angle > 0.0 && c.max_support_angle <= M_PI / 2))
+    err << "seal_max_support_angle must be in (0, pi/2] rad, got " << c.max_support_angle;
   else if (!(c.moment_arm_scale > 0.0))
     err << "seal_moment_arm_scale must be > 0 m, got " << c.moment_arm_scale;
   else if (!(c.box_centre_weight >= 0.0 && c.box_centre_weight <= 1.0))
@@ -393,10 +424,19 @@ RimProjection projectRim(const Cloud& cloud, const std::vector<int>& indices, co
   const int bins = config.rim_bins;
   constexpr int kRings = 2, kSectors = 8;
   std::vector<int> bin_count(bins, 0);
-  std::vector<int> interior_cells(kRings * kSectors, 0);
-  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
-  std::vector<Eigen::Vector3f> rim, interior;
+  std::vector<int> interior_count(kRings * kSectors, 0);
+  std::vector<double> interior_sum(kRings * kSectors, 0.0);
+  // Rim model h = k0 + k1 x + k2 y + k3 (rho^2 - R^2): the plane the rim seats on plus the
+  // surface's mean rise across the annulus, so that the annulus' width does not count as
+  // deviation (on a dome every rim point at rho = R lies in one plane).
+  Eigen::Matrix4d ata = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d atb = Eigen::Vector4d::Zero();
+  struct Sample {
+    float x, y, h;
+    int bin;
+  };
+  std::vector<Sample> rim;
+  std::vector<Sample> interior;
   const float two_pi = 2.0f * static_cast<float>(M_PI);
   for (int i : indices) {
     const Eigen::Vector3f d = cloud.points[i].getVector3fMap() - centre;
@@ -405,39 +445,69 @@ RimProjection projectRim(const Cloud& cloud, const std::vector<int>& indices, co
     float angle = std::atan2(y, x);
     if (angle < 0) angle += two_pi;
     if (std::abs(rho - R) <= band) {
-      ++bin_count[std::min(bins - 1, static_cast<int>(angle / two_pi * bins))];
-      rim.emplace_back(x, y, h);
-      const Eigen::Vector3d a(1.0, x, y);
+      const int bin = std::min(bins - 1, static_cast<int>(angle / two_pi * bins));
+      ++bin_count[bin];
+      rim.push_back({x, y, h, bin});
+      const Eigen::Vector4d a(1.0, x, y, static_cast<double>(rho) * rho - static_cast<double>(R) * R);
       ata += a * a.transpose();
       atb += a * h;
     } else if (rho < R - band) {
       const int ring = std::min(kRings - 1, static_cast<int>(rho / (R - band) * kRings));
       const int sector = std::min(kSectors - 1, static_cast<int>(angle / two_pi * kSectors));
-      ++interior_cells[ring * kSectors + sector];
-      interior.emplace_back(x, y, h);
+      interior.push_back({x, y, h, ring * kSectors + sector});
     }
   }
   r.rim_points = static_cast<int>(rim.size());
-  r.coverage = static_cast<float>(std::count_if(bin_count.begin(), bin_count.end(), [](int c) { return c > 0; })) / bins;
-  r.hole_fraction = static_cast<float>(std::count(interior_cells.begin(), interior_cells.end(), 0)) /
-                    static_cast<float>(interior_cells.size());
-  if (rim.size() < 3 || std::abs(ata.determinant()) < 1e-18) {
-    r.rms = r.max_deviation = std::numeric_limits<float>::infinity();
+  const int covered = static_cast<int>(std::count_if(bin_count.begin(), bin_count.end(), [](int c) { return c > 0; }));
+  r.coverage = static_cast<float>(covered) / bins;
+  for (const auto& s : interior) ++interior_count[s.bin];
+  r.hole_fraction = static_cast<float>(std::count(interior_count.begin(), interior_count.end(), 0)) /
+                    static_cast<float>(interior_count.size());
+  Eigen::LDLT<Eigen::Matrix4d> solver(ata);
+  if (covered < 4 || solver.info() != Eigen::Success || std::abs(ata.determinant()) < 1e-24) {
+    r.rms = r.max_deviation = r.perimeter_stretch = std::numeric_limits<float>::infinity();
     r.plane_normal = n;
     return r;
   }
-  const Eigen::Vector3d k = ata.ldlt().solve(atb);  // h = k0 + k1 x + k2 y
-  double sq = 0.0, worst = 0.0;
-  for (const auto& p : rim) {
-    const double e = p.z() - (k[0] + k[1] * p.x() + k[2] * p.y());
-    sq += e * e;
-    worst = std::max(worst, std::abs(e));
+  const Eigen::Vector4d k = solver.solve(atb);
+  auto rimPlane = [&](float x, float y) { return k[0] + k[1] * x + k[2] * y; };
+  // Deviation per angular bin (the mean residual of its points): what the lip must
+  // bridge, with the sensor noise of single points averaged out.
+  std::vector<double> bin_residual(bins, 0.0);
+  for (const auto& s : rim) {
+    const double rho2 = static_cast<double>(s.x) * s.x + static_cast<double>(s.y) * s.y;
+    bin_residual[s.bin] += s.h - rimPlane(s.x, s.y) - k[3] * (rho2 - static_cast<double>(R) * R);
   }
-  r.rms = static_cast<float>(std::sqrt(sq / rim.size()));
+  double sq = 0.0, worst = 0.0;
+  for (int b = 0; b < bins; ++b) {
+    if (bin_count[b] == 0) continue;
+    bin_residual[b] /= bin_count[b];
+    sq += bin_residual[b] * bin_residual[b];
+    worst = std::max(worst, std::abs(bin_residual[b]));
+  }
+  r.rms = static_cast<float>(std::sqrt(sq / covered));
   r.max_deviation = static_cast<float>(worst);
+  // Stretch of the rim between neighbouring covered bins: the chord across the cup's
+  // axis vs the chord on the surface (its height change along the axis: the rim plane's
+  // tilt against the axis plus the deviation).
+  const double chord = 2.0 * R * std::sin(M_PI / bins);
+  auto binHeight = [&](int b) {
+    const double phi = (b + 0.5) * 2.0 * M_PI / bins;
+    return k[1] * R * std::cos(phi) + k[2] * R * std::sin(phi) + bin_residual[b];
+  };
+  double stretch = 0.0;
+  for (int b = 0; b < bins; ++b) {
+    const int next = (b + 1) % bins;
+    if (bin_count[b] == 0 || bin_count[next] == 0) continue;
+    const double dh = binHeight(next) - binHeight(b);
+    stretch = std::max(stretch, std::sqrt(chord * chord + dh * dh) / chord - 1.0);
+  }
+  r.perimeter_stretch = static_cast<float>(stretch);
+  // Interior rise: the highest cell mean above the rim plane (toward the cup).
+  for (const auto& s : interior) interior_sum[s.bin] += s.h - rimPlane(s.x, s.y);
   float rise = 0.0f;
-  for (const auto& p : interior) {
-    rise = std::max(rise, static_cast<float>(p.z() - (k[0] + k[1] * p.x() + k[2] * p.y())));
+  for (std::size_t c = 0; c < interior_sum.size(); ++c) {
+    if (interior_count[c] > 0) rise = std::max(rise, static_cast<float>(interior_sum[c] / interior_count[c]));
   }
   r.interior_rise = rise;
   r.plane_normal = (n - static_cast<float>(k[1]) * u - static_cast<float>(k[2]) * v).normalized();
@@ -492,17 +562,21 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   if (!bag_cloud || bag_cloud->empty()) throw PerceptionError(ErrorCode::kEmptyInput, "bag cloud has no points");
   SealAwareResult result;
   StageTimer timer(&result.timings);
-  const Cloud::ConstPtr body = removeSupport(bag_cloud, normal_config.viewpoint, config, &result.support_removed);
+  Eigen::Vector3f support_normal = Eigen::Vector3f::Zero();
+  const Cloud::ConstPtr body =
+      removeSupport(bag_cloud, normal_config.viewpoint, config, &result.support_removed, &support_normal);
   result.body_cloud.reset(new Cloud(*body));
   timer.mark("support_removal");
-  NormalConfig normals_only = normal_config;
-  normals_only.small_planes = false;
-  const SurfaceFeatures features = computeSurfaceFeatures(body, normals_only);
-  timer.mark("normals");
+  pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>(false));
+  tree->setInputCloud(body);
+  timer.mark("search_tree");
   const PlaneGrid grid = buildGrid(*body, table, normal_config.viewpoint, config);
   timer.mark("outline");
 
   const Eigen::Vector3f up = table.normal.normalized();
+  // What the bag rests on: the removed support plane, else the bag's own principal plane
+  // (a flat bag lies parallel to its support). A push off its normal slides the bag.
+  result.support_normal = result.support_removed ? support_normal : grid.e3;
   Eigen::Vector3f com = Eigen::Vector3f::Zero();
   for (const auto& p : body->points) com += p.getVector3fMap();
   com /= static_cast<float>(body->size());
@@ -516,15 +590,17 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   const float search = static_cast<float>(config.cup_radius + config.rim_band + 0.005);
   std::vector<SealAwareTerms> terms;
   std::vector<GraspCandidate> candidates;
-  std::vector<int> fails;
+  std::vector<int> tier;  // 0 valid, 1 rim projected but rejected, 2 rejected before projection
+  std::vector<unsigned char> visited(body->size(), 0);
   std::vector<int> sphere;
   std::vector<float> sq;
-  for (std::size_t i = 0; i < body->size(); ++i) {
+  // Scores body point i as a cup centre. The cup axis starts as the normal of the
+  // points under the cup (PCA of the neighbourhood) and becomes the rim plane's normal.
+  auto evaluate = [&](std::size_t i) {
+    visited[i] = 1;
     const Eigen::Vector3f p = body->points[i].getVector3fMap();
-    const Eigen::Vector3f n = features.normals->points[i].getNormalVector3fMap();
-    if (!n.allFinite()) continue;
     int c;
-    if (!grid.cell(p, &c) || !grid.onLattice(c, config.candidate_stride)) continue;
+    if (!grid.cell(p, &c)) return;
     SealAwareTerms t;
     t.boundary_distance = grid.outline_distance[c];
     t.body_distance = grid.body_distance[c];
@@ -541,42 +617,72 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
       why.push_back("outside_box: the footprint leaves the detector box");
     }
     int neighbours = 0;
-    if (why.empty()) {
-      features.tree->radiusSearch(body->points[i], search, sphere, sq);
+    Eigen::Vector3f normal = grid.e3;
+    const bool projected = why.empty();
+    if (projected) {
+      tree->radiusSearch(body->points[i], search, sphere, sq);
       neighbours = static_cast<int>(sphere.size());
-      const RimProjection rim = projectRim(*body, sphere, p, n, config);
+      Eigen::Vector3f axis = neighbourhoodNormal(*body, sphere, grid.e3);
+      RimProjection rim = projectRim(*body, sphere, p, axis, config);
+      // Re-project along the rim plane's normal when it differs from the first axis: the
+      // cup seats along that axis.
+      if (rim.plane_normal.allFinite()) {
+        // The cup seats along the rim plane's normal, turned toward the table normal by
+        // up to max_approach_tilt: a more vertical push presses the bag onto what holds
+        // it instead of sliding it sideways. The rim is re-projected along that axis.
+        const Eigen::Vector3f seat = rim.plane_normal.dot(axis) < 0 ? Eigen::Vector3f(-rim.plane_normal)
+                                                                    : rim.plane_normal;
+        const float off = std::acos(std::clamp(seat.dot(up), -1.0f, 1.0f));
+        const float turn = std::min(off, static_cast<float>(config.max_approach_tilt));
+        Eigen::Vector3f final_axis = seat;
+        if (turn > 1e-4f && off > 1e-4f) {
+          const Eigen::Vector3f k_axis = seat.cross(up).normalized();
+          final_axis = Eigen::AngleAxisf(turn, k_axis) * seat;
+        }
+        if (final_axis.dot(axis) < std::cos(0.02f)) {
+          axis = final_axis;
+          rim = projectRim(*body, sphere, p, axis, config);
+        }
+      }
       ++result.evaluated;
       t.rim_coverage = rim.coverage;
       t.rim_rms = rim.rms;
       t.rim_max_deviation = rim.max_deviation;
+      t.perimeter_stretch = rim.perimeter_stretch;
       t.hole_fraction = rim.hole_fraction;
       t.interior_rise = rim.interior_rise;
-      Eigen::Vector3f approach = rim.plane_normal;
-      if (approach.dot(n) < 0) approach = -approach;
-      t.approach_angle = std::acos(std::clamp(approach.dot(up), -1.0f, 1.0f));
+      normal = axis;
+      t.approach_angle = std::acos(std::clamp(normal.dot(up), -1.0f, 1.0f));
+      t.support_angle = std::acos(std::clamp(normal.dot(result.support_normal), -1.0f, 1.0f));
       if (neighbours <= scoring.min_neighbours)
         why.push_back("sparse: " + std::to_string(neighbours) + " points under the cup <= min_neighbours");
       if (t.rim_coverage < config.min_rim_coverage)
         why.push_back("rim_coverage " + pct(t.rim_coverage) + " < " + pct(static_cast<float>(config.min_rim_coverage)));
-      if (!(t.rim_rms <= config.max_rim_rms))
-        why.push_back("rim_planarity: rim points " + mm(t.rim_rms) + " RMS (max " + mm(t.rim_max_deviation) +
-                      ") off the rim plane > " + mm(static_cast<float>(config.max_rim_rms)));
+      if (!(t.rim_max_deviation <= config.max_rim_deviation))
+        why.push_back("rim_planarity: rim deviates " + mm(t.rim_max_deviation) + " (rms " + mm(t.rim_rms) +
+                      ") from its plane > " + mm(static_cast<float>(config.max_rim_deviation)));
+      if (!(t.perimeter_stretch <= config.max_perimeter_stretch))
+        why.push_back("rim_stretch " + pct(t.perimeter_stretch) + " > " +
+                      pct(static_cast<float>(config.max_perimeter_stretch)));
       if (t.interior_rise > config.max_interior_rise)
         why.push_back("interior_bump " + mm(t.interior_rise) + " above the rim plane");
       if (t.hole_fraction > config.max_hole_fraction)
         why.push_back("holes: " + pct(t.hole_fraction) + " of the interior has no points");
       if (t.approach_angle > config.max_approach_angle)
         why.push_back("approach_angle " + deg(t.approach_angle) + " > " + deg(static_cast<float>(config.max_approach_angle)));
-      const float rms = std::isfinite(t.rim_rms) ? t.rim_rms : static_cast<float>(config.max_rim_rms) * 4.0f;
-      t.seal_cost = rms / static_cast<float>(config.max_rim_rms) + (1.0f - t.rim_coverage) + t.hole_fraction;
-      t.angle_cost = t.approach_angle / static_cast<float>(config.max_approach_angle);
-      candidates.emplace_back();
-      candidates.back().normal = approach;
+      if (t.support_angle > config.max_support_angle)
+        why.push_back("push_slide: approach " + deg(t.support_angle) + " off the support normal > " +
+                      deg(static_cast<float>(config.max_support_angle)));
+      // Seal utilisation: the tightest of the three limits (1 = at the limit).
+      const float use = std::max({t.rim_max_deviation / static_cast<float>(config.max_rim_deviation),
+                                  t.interior_rise / static_cast<float>(config.max_interior_rise),
+                                  t.perimeter_stretch / static_cast<float>(config.max_perimeter_stretch)});
+      t.seal_cost = (std::isfinite(use) ? std::max(0.0f, use) : 4.0f) + (1.0f - t.rim_coverage) + t.hole_fraction;
+      t.angle_cost = std::max(t.approach_angle / static_cast<float>(config.max_approach_angle),
+                              t.support_angle / static_cast<float>(config.max_support_angle));
     } else {
       t.seal_cost = 10.0f;  // unknown: never projected
-      t.angle_cost = std::acos(std::clamp(n.normalized().dot(up), -1.0f, 1.0f)) / static_cast<float>(config.max_approach_angle);
-      candidates.emplace_back();
-      candidates.back().normal = n.normalized();
+      t.angle_cost = std::acos(std::clamp(normal.dot(up), -1.0f, 1.0f)) / static_cast<float>(config.max_approach_angle);
     }
     t.hold_cost = t.moment_arm / static_cast<float>(config.moment_arm_scale);
     t.total = static_cast<float>(config.weight_seal * t.seal_cost + config.weight_hold * t.hold_cost +
@@ -585,41 +691,78 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
     std::ostringstream reasons;
     if (t.valid) {
       reasons << "valid: outline " << mm(t.boundary_distance) << ", body " << mm(t.body_distance) << ", rim "
-              << pct(t.rim_coverage) << " covered, rms " << mm(t.rim_rms) << ", max " << mm(t.rim_max_deviation)
-              << ", holes " << pct(t.hole_fraction) << ", approach " << deg(t.approach_angle) << ", moment arm "
-              << mm(t.moment_arm);
+              << pct(t.rim_coverage) << " covered, deviation " << mm(t.rim_max_deviation) << " (rms " << mm(t.rim_rms)
+              << "), stretch " << pct(t.perimeter_stretch) << ", rise " << mm(t.interior_rise) << ", holes "
+              << pct(t.hole_fraction) << ", approach " << deg(t.approach_angle) << " (support " << deg(t.support_angle)
+              << "), moment arm " << mm(t.moment_arm);
     } else {
       reasons << "rejected: ";
       for (std::size_t k = 0; k < why.size(); ++k) reasons << (k ? "; " : "") << why[k];
     }
     t.reasons = reasons.str();
-    GraspCandidate& g = candidates.back();
+    GraspCandidate g;
     g.position = p;
+    g.normal = normal;
     g.score = t.total;
     g.neighbours = neighbours;
     g.index = static_cast<int>(i);
+    candidates.push_back(g);
     terms.push_back(t);
-    fails.push_back(static_cast<int>(why.size()));
+    tier.push_back(t.valid ? 0 : (projected ? 1 : 2));
+  };
+  // Coarse: the lattice of every candidate_stride-th cell.
+  for (std::size_t i = 0; i < body->size(); ++i) {
+    int c;
+    if (grid.cell(body->points[i].getVector3fMap(), &c) && grid.onLattice(c, config.candidate_stride)) evaluate(i);
   }
   timer.mark("rim_projection");
   if (candidates.empty()) {
-    throw PerceptionError(ErrorCode::kNoCandidate, "no bag point has a valid normal among " +
+    throw PerceptionError(ErrorCode::kNoCandidate, "no bag point falls on the candidate lattice among " +
                                                        std::to_string(body->size()) + " points");
   }
-  std::vector<int> order(candidates.size());
-  std::iota(order.begin(), order.end(), 0);
-  // Valid first; then fewer failed checks; then the total; ties by index.
+  // Valid first, then those whose rim was projected, then the rest; by total within a
+  // tier (an invalid candidate closest to every limit first); ties by index.
   auto better = [&](int a, int b) {
-    if (terms[a].valid != terms[b].valid) return terms[a].valid;
-    if (fails[a] != fails[b]) return fails[a] < fails[b];
+    if (tier[a] != tier[b]) return tier[a] < tier[b];
     if (terms[a].total != terms[b].total) return terms[a].total < terms[b].total;
     return a < b;
   };
-  const std::size_t count = std::min<std::size_t>(order.size(), scoring.max_candidates);
-  std::partial_sort(order.begin(), order.begin() + count, order.end(), better);
+  // Fine: every point between the lattice nodes around the best refine_candidates.
+  if (config.candidate_stride > 1 && config.refine_candidates > 0) {
+    std::vector<int> order(candidates.size());
+    std::iota(order.begin(), order.end(), 0);
+    const std::size_t best = std::min<std::size_t>(order.size(), config.refine_candidates);
+    std::partial_sort(order.begin(), order.begin() + best, order.end(), better);
+    const float reach = static_cast<float>(config.candidate_stride * config.grid_resolution);
+    std::vector<int> around;
+    for (std::size_t r = 0; r < best; ++r) {
+      if (tier[order[r]] == 2) break;
+      tree->radiusSearch(body->points[candidates[order[r]].index], reach, around, sq);
+      for (int i : around) {
+        if (!visited[i]) evaluate(static_cast<std::size_t>(i));
+      }
+    }
+    timer.mark("refinement");
+  }
+  std::vector<int> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), better);
+  // Spread the list: each next entry at least min_separation from those listed before
+  // it; the entries this skips follow in score order.
+  const float separation = static_cast<float>(config.min_separation);
+  std::vector<int> spread, skipped;
+  for (int k : order) {
+    const Eigen::Vector3f& p = candidates[k].position;
+    const bool apart = std::all_of(spread.begin(), spread.end(), [&](int j) {
+      return (candidates[j].position - p).norm() >= separation;
+    });
+    (apart && terms[k].valid ? spread : skipped).push_back(k);
+  }
+  spread.insert(spread.end(), skipped.begin(), skipped.end());
+  const std::size_t count = std::min<std::size_t>(spread.size(), scoring.max_candidates);
   for (std::size_t r = 0; r < count; ++r) {
-    result.candidates.push_back(candidates[order[r]]);
-    result.terms.push_back(terms[order[r]]);
+    result.candidates.push_back(candidates[spread[r]]);
+    result.terms.push_back(terms[spread[r]]);
   }
   timer.mark("ranking");
   return result;

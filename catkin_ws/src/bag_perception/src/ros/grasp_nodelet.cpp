@@ -187,9 +187,11 @@ class GraspNodelet : public nodelet::Nodelet {
       m.rim_coverage = t.rim_coverage;
       m.rim_rms = t.rim_rms;
       m.rim_max_deviation = t.rim_max_deviation;
+      m.perimeter_stretch = t.perimeter_stretch;
       m.hole_fraction = t.hole_fraction;
       m.interior_rise = t.interior_rise;
       m.approach_angle = t.approach_angle;
+      m.support_angle = t.support_angle;
       m.moment_arm = t.moment_arm;
       m.seal_cost = t.seal_cost;
       m.hold_cost = t.hold_cost;
