@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """make bench, perception part: per-stage median latency of the C++ core and of the same
-pipeline in Open3D, on the real captures at 640x480 and resampled to 848x480 and
-1280x720, both pinned to one core in the same run. Writes results/bench/perception.{json,md}.
+pipeline in Open3D, on the real captures at 640x480 (and resampled to 848x480 and
+1280x720) and on bag_sim D435 frames of the experiment's scenes (848x480, and 1280x720),
+both pinned to one core in the same run. Writes results/bench/perception.{json,md}.
 """
 import argparse
 import json
@@ -19,6 +20,27 @@ def one_core(cmd):
     return subprocess.run(["taskset", "-c", "0"] + cmd, check=True, capture_output=True, text=True, env=env).stdout
 
 
+# Scenes of `make experiment` (repeat 0): each size flat and at the steepest tilt.
+SIM_SCENES = ("small_o000_t00_s000000", "small_o000_t30_s001200", "big_o000_t00_s010000", "big_o000_t30_s011200")
+
+
+def write_sim_frames(out_dir):
+    """One noisy D435 frame of each SIM_SCENES scene, as organized PCDs in the camera frame."""
+    from bag_experiment.grid import paper_grid, scene_spec
+    from bag_sim.camera import d435, render
+    from bag_sim.io import write_pcd
+    from bag_sim.scene import build_scene
+    cam = d435(848, 480)
+    paths = []
+    for trial in paper_grid(0, 1):
+        if trial.scene_id in SIM_SCENES:
+            frame = render(build_scene(scene_spec(trial)), cam, seed=trial.seed)
+            path = out_dir / f"sim_{trial.scene_id}.pcd"
+            write_pcd(str(path), frame.points, frame.rgb)
+            paths.append(str(path))
+    return paths
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", default=os.environ.get("BAGPICK_REAL_DATA", str(HERE.parents[3] / "../shared/data/real")))
@@ -33,6 +55,9 @@ def main():
     if not captures:
         sys.exit(f"bench_perception: no .pcd captures in {args.data}")
 
+    sim_dir = out / "sim_frames"
+    sim_dir.mkdir(parents=True, exist_ok=True)
+    captures += write_sim_frames(sim_dir)
     cpp = json.loads(one_core([args.bench_bin, "--repeat", str(args.repeat), "--out-dir", str(clouds_dir)] + captures))
     pcds = sorted({row["pcd"] for row in cpp})
     o3d = json.loads(one_core([sys.executable, str(HERE / "bench_open3d_pipeline.py"), "--repeat", str(args.repeat)] + pcds))
@@ -40,11 +65,15 @@ def main():
 
     lines = ["# Perception benchmark (one core, medians of %d runs)" % args.repeat, "",
              "Preprocessing + normals + scoring per frame, C++ core vs the same pipeline in Open3D/numpy.",
-             "Clouds: the real 640x480 captures, and the same captures nearest-pixel resampled.", "",
+             "Clouds: the real 640x480 captures and bag_sim D435 frames (`sim_*`, 848x480, of the "
+             "experiment's scenes), and the same clouds nearest-pixel resampled.", "",
              "| cloud | resolution | strategy | C++ ms | Open3D ms | ratio | C++ stages (ms) |",
              "|---|---|---|---:|---:|---:|---|"]
-    rows, extra = [], []
+    rows, extra, failed = [], [], []
     for r in cpp:
+        if "error" in r:
+            failed.append(r)
+            continue
         other = o3d_by_key.get((r["pcd"], r["strategy"]))
         if other is None:  # strategies beyond the paper have no Open3D twin
             extra.append(r)
@@ -56,11 +85,23 @@ def main():
         rows.append({**r, "open3d": other, "ratio": ratio})
     if extra:
         ne = {(r["pcd"]): r["total_median_ms"] for r in rows if r["strategy"] == "normal_error"}
-        lines += ["", "Other strategies (C++ only), per-frame time relative to normal_error on the same cloud:", "",
+        lines += ["", "Other strategies (C++ only), per-frame time relative to normal_error on the same cloud "
+                  "(`fusion_5_median`: the per-pixel median of 5 frames that the fused variant adds before "
+                  "preprocessing):", "",
                   "| cloud | resolution | strategy | keep fraction | C++ ms | x normal_error |", "|---|---|---|---:|---:|---:|"]
         for r in extra:
             lines.append(f"| {r['cloud']} | {r['resolution']} | {r['strategy']} | {r.get('keep_nearest_fraction', '')} | "
                          f"{r['total_median_ms']:.1f} | {r['total_median_ms'] / ne[r['pcd']]:.2f} |")
+    for r in failed:
+        lines.append(f"\n{r['cloud']} {r['resolution']} {r['strategy']} (keep {r.get('keep_nearest_fraction')}): "
+                     f"no grasp: {r['error']}")
+    sa = [r for r in extra if r["strategy"] == "seal_aware" and r.get("keep_nearest_fraction") == 1.0
+          and r["resolution"] == "848x480"]
+    if sa:
+        worst = max(sa, key=lambda r: r["total_median_ms"] / ne[r["pcd"]])
+        x = worst["total_median_ms"] / ne[worst["pcd"]]
+        lines += ["", f"Goal (issue 7) at 848x480: seal_aware (keep 1.0) within 2x of normal_error's per-frame time -> "
+                      f"worst {x:.2f}x on {worst['cloud']} ({'met' if x <= 2.0 else 'NOT met'})."]
     at_848 = [r for r in rows if r["resolution"] == "848x480"]
     worst_ms = max(r["total_median_ms"] for r in at_848)
     worst_ratio = min(r["ratio"] for r in rows)

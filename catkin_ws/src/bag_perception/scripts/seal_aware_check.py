@@ -1,13 +1,17 @@
 #!/usr/bin/env python3
-"""Quick sanity check of seal_aware against normal_error on bag_sim scenes (issue 7).
+"""Offline check of seal_aware on the experiment's scenes (issue 7), without ROS.
 
-Not the experiment (that is `make experiment`): renders a few synthetic D435 frames with
-bag_sim, runs grasp_cli on the written PCDs, and asks bag_sim's oracle about the best
-candidate (and, for "+retry3", the first of the top 3 that seals, as the controller's
-seal feedback would). With --frames N > 1 each scene is rendered N times with different
-noise seeds and seal_aware also runs on the per-pixel median of the N frames.
+Not the experiment (that is `make experiment`, through the real nodes). For each scene
+of `make experiment`'s grid (repeat 0 unless --repeat) it renders the D435 frame(s) with
+bag_sim, runs grasp_cli (seal_aware, keep 1.0; with --frames N > 1 the N frames are
+fused), moves the ranked candidates into base_link and asks bag_sim's oracle about the
+first --attempts of them in order, as the controller's seal feedback would (a candidate
+that seals ends the pick, whether the hold then succeeds or not). It also compares the
+predicted seal terms of every checked candidate with the oracle's numbers on the true
+mesh: how well the rim projection predicts what the cup meets.
 
-  seal_aware_check.py --grasp-cli PATH --out DIR [--seeds 0 4] [--frames 1]
+  seal_aware_check.py --grasp-cli PATH [--size small|big|all] [--frames 5] [--attempts 3]
+                      [--every 1] [--set name=value ...] [--out trials.jsonl]
 """
 import argparse
 import collections
@@ -15,90 +19,106 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 
 import numpy as np
 
-try:
-    import bag_sim  # noqa: F401
-except ImportError:  # source checkout without bag_sim in the devel space
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "../../bag_sim/src"))
+HERE = os.path.dirname(os.path.abspath(__file__))
+for pkg in ("bag_sim", "bag_experiment"):
+    try:
+        __import__(pkg)
+    except ImportError:  # source checkout without the devel space
+        sys.path.insert(0, os.path.join(HERE, "../..", pkg, "src"))
+from bag_experiment.grid import paper_grid, scene_spec  # noqa: E402
 from bag_sim.camera import d435, render  # noqa: E402
-from bag_sim.io import write_frame  # noqa: E402
+from bag_sim.io import write_pcd  # noqa: E402
 from bag_sim.oracle import check_grasp  # noqa: E402
-from bag_sim.scene import make_scene  # noqa: E402
+from bag_sim.scene import build_scene  # noqa: E402
+
+SEAL_CAUSES = {"edge", "seam", "port", "no_seal", "push_off", "no_contact"}  # no vacuum: feedback retries
+
+
+def perceive(cli, paths, overrides):
+    cmd = [cli, "--strategy", "seal_aware", "--set", "keep_nearest_fraction=1.0", "--candidates"]
+    for kv in overrides:
+        cmd += ["--set", kv]
+    proc = subprocess.run(cmd + paths, capture_output=True, text=True)
+    try:
+        return json.loads(proc.stdout)
+    except ValueError:
+        return {"error": "grasp_cli exit %d: %s" % (proc.returncode, proc.stderr.strip()[:120])}
+
+
+def pick(scene, cam, out, attempts, seed):
+    """The controller's seal feedback over the ranked list: (result, attempts used, checks)."""
+    R, t = cam.T_base_opt[:3, :3], cam.T_base_opt[:3, 3]
+    checks, result = [], None
+    for k, (c, terms) in enumerate(list(zip(out["candidates"], out["seal_aware"]))[:attempts]):
+        p = R @ np.array(c["position"]) + t
+        n = R @ np.array(c["normal"])
+        result = check_grasp(scene, p, -n, push_depth=0.01, rng=seed * 10 + k)
+        checks.append((terms, result))
+        if result.cause not in SEAL_CAUSES:
+            break
+    return result, checks
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--grasp-cli", required=True)
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--seeds", type=int, nargs=2, default=[0, 4])
-    ap.add_argument("--frames", type=int, default=1)
+    ap.add_argument("--size", default="all", choices=("small", "big", "all"))
+    ap.add_argument("--frames", type=int, default=5)
+    ap.add_argument("--attempts", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--every", type=int, default=1, help="every n-th scene of the grid")
+    ap.add_argument("--set", action="append", default=[], help="grasp_cli parameter override")
+    ap.add_argument("--out", help="one JSON line per scene")
     a = ap.parse_args()
-    os.makedirs(a.out, exist_ok=True)
     cam = d435(848, 480)
-    T = cam.T_base_opt
-    runs = {"normal_error": ["--strategy", "normal_error"],
-            "seal_aware": ["--strategy", "seal_aware", "--set", "keep_nearest_fraction=1.0"]}
-    if a.frames > 1:
-        runs["seal_aware+fusion%d" % a.frames] = runs["seal_aware"]
-        runs["normal_error+fusion%d" % a.frames] = runs["normal_error"]
-    ok = collections.defaultdict(list)
-    causes = collections.defaultdict(collections.Counter)
-    normal_err = collections.defaultdict(list)
-    for seed in range(*a.seeds):
-        for size in ("small", "big"):
-            for tilt in (0, 30):
-                ori = (0, 90, 180, 270)[seed % 4]
-                scene = make_scene(seed, size=size, tilt_deg=tilt, orientation_deg=ori)
-                name = "s%d_%s_t%02d_o%03d" % (seed, size, tilt, ori)
-                paths, normals = [], None
-                for k in range(a.frames):
-                    frame = render(scene, cam, seed=1000 * seed + k)
-                    write_frame(a.out, "%s_f%d" % (name, k), scene, frame)
-                    paths.append(os.path.join(a.out, "%s_f%d.pcd" % (name, k)))
-                    if k == 0:
-                        normals, points = frame.normal, frame.points
-                valid = np.isfinite(points[..., 2]) & np.isfinite(normals[..., 2])
-                from scipy.spatial import cKDTree
-                tree = cKDTree(points[valid])
-                row = [name]
-                for key, args in runs.items():
-                    inputs = paths if "fusion" in key else paths[:1]
-                    proc = subprocess.run([a.grasp_cli] + args + ["--candidates"] + inputs,
-                                          capture_output=True, text=True)
-                    try:
-                        out = json.loads(proc.stdout)
-                    except ValueError:
-                        out = {"error": "grasp_cli exit %d: %s" % (proc.returncode, proc.stderr.strip()[:80])}
-                    if "error" in out:
-                        for k2 in (key, key + "+retry3"):
-                            ok[k2].append(False)
-                            causes[k2][out["error"]] += 1
-                        row.append("%s:%s" % (key, out["error"]))
-                        continue
-                    first = final = None
-                    for k, c in enumerate(out["candidates"][:3]):
-                        p = T[:3, :3] @ np.array(c["position"]) + T[:3, 3]
-                        n = T[:3, :3] @ np.array(c["normal"])
-                        r = check_grasp(scene, p, -n, 0.01, 5.0, rng=0)
-                        if k == 0:
-                            first = r
-                            n_true = normals[valid][tree.query(np.array(c["position"]))[1]]
-                            normal_err[key].append(np.degrees(np.arccos(np.clip(np.dot(c["normal"], n_true), -1, 1))))
-                        final = r
-                        if r.sealed:
-                            break
-                    for k2, r in ((key, first), (key + "+retry3", final)):
-                        ok[k2].append(bool(r.success))
-                        causes[k2][r.cause or "ok"] += 1
-                    row.append("%s:%s/%s" % (key, first.cause or "ok", final.cause or "ok"))
-                print(" ".join(row), flush=True)
-    print("\n| run | success | causes | median normal error (deg) |\n|---|---|---|---|")
-    for key in ok:
-        base = key.replace("+retry3", "")
-        print("| %s | %d/%d | %s | %.1f |" % (key, sum(ok[key]), len(ok[key]), dict(causes[key]),
-                                            np.median(normal_err[base])))
+    trials = [t for t in paper_grid(0, a.repeat) if a.size in ("all", t.size)][:: a.every]
+    tmp = tempfile.mkdtemp(prefix="seal_check_")
+    log = open(a.out, "w") if a.out else None
+    ok = collections.Counter()
+    n = collections.Counter()
+    causes = collections.Counter()
+    errors = collections.defaultdict(list)
+    for trial in trials:
+        scene = build_scene(scene_spec(trial))
+        paths = []
+        for i in range(a.frames):
+            frame = render(scene, cam, seed=trial.seed if i == 0 else trial.seed * 1000 + i)
+            paths.append(os.path.join(tmp, "f%d.pcd" % i))
+            write_pcd(paths[-1], frame.points, frame.rgb)
+        out = perceive(a.grasp_cli, paths, a.set)
+        cell = (trial.size, "random" if trial.random else "%d deg" % trial.tilt_deg)
+        n[cell] += 1
+        if "error" in out:
+            causes[out["error"]] += 1
+            print(trial.scene_id, "perception:", out["error"], flush=True)
+            continue
+        result, checks = pick(scene, cam, out, a.attempts, trial.seed)
+        ok[cell] += bool(result.success)
+        causes[result.cause or "ok"] += 1
+        for terms, r in checks:
+            if "rim_deviation" in r.numbers:
+                errors["rim deviation (mm)"].append(1e3 * (terms["rim_max_deviation"] - r.numbers["rim_deviation"]))
+                errors["interior rise (mm)"].append(1e3 * (terms["interior_rise"] - r.numbers["interior_rise"]))
+                errors["perimeter stretch (%)"].append(100 * (terms["perimeter_stretch"] - r.numbers["perimeter_stretch"]))
+        print(trial.scene_id, result.cause or "ok", "after %d contact(s)" % len(checks), flush=True)
+        if log:
+            log.write(json.dumps(dict(scene=trial.scene_id, cause=result.cause, success=result.success,
+                                      checks=[dict(terms=t, cause=r.cause, oracle=r.numbers) for t, r in checks])) + "\n")
+    total_ok, total = sum(ok.values()), sum(n.values())
+    print("\nseal_aware, %d frame(s), %d attempt(s): %d/%d = %.1f %%" % (a.frames, a.attempts, total_ok, total,
+                                                                         100.0 * total_ok / max(total, 1)))
+    print("| cell | success |\n|---|---|")
+    for cell in sorted(n):
+        print("| %s %s | %d/%d |" % (cell[0], cell[1], ok[cell], n[cell]))
+    print("causes:", dict(causes))
+    print("predicted - oracle over every checked candidate (median, 90th percentile of |error|):")
+    for key, e in errors.items():
+        e = np.array(e)
+        print("  %s: median %+.2f, |error| p90 %.2f (n = %d)" % (key, np.median(e), np.percentile(np.abs(e), 90), len(e)))
 
 
 if __name__ == "__main__":

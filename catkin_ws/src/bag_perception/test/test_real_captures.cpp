@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 #include <pcl/io/pcd_io.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
 
 #include "bag_perception/grasp.h"
 #include "bag_perception/preprocess.h"
@@ -42,6 +44,35 @@ class RealCapture : public ::testing::TestWithParam<std::string> {
 };
 
 }  // namespace
+
+TEST_P(RealCapture, HashGridClustersEqualPclEuclideanClusters) {
+  // Every above-table voxel (keep 1.0, seal_aware's input) and the paper's 25 % slab:
+  // the same clusters, point for point, as PCL's k-d tree EuclideanClusterExtraction.
+  for (double keep : {1.0, 0.25}) {
+    bp::PlaneModel table = pre_.table;
+    const bp::Cloud::Ptr above = bp::splitAtPlane(*cloud_, config_.plane_distance_threshold, &table);
+    const bp::Cloud::Ptr voxels = bp::voxelDownsample(above, config_.voxel_leaf_size);
+    const bp::Cloud::Ptr kept = bp::keepNearest(*voxels, config_.viewpoint, keep);
+    for (double tolerance : {0.01, config_.cluster_tolerance}) {
+      std::vector<pcl::PointIndices> reference;
+      pcl::search::KdTree<bp::Point>::Ptr tree(new pcl::search::KdTree<bp::Point>(false));
+      tree->setInputCloud(kept);
+      pcl::EuclideanClusterExtraction<bp::Point> extraction;
+      extraction.setClusterTolerance(tolerance);
+      extraction.setMinClusterSize(config_.min_cluster_size);
+      extraction.setMaxClusterSize(config_.max_cluster_size);
+      extraction.setSearchMethod(tree);
+      extraction.setInputCloud(kept);
+      extraction.extract(reference);
+      const auto ours = bp::euclideanClusters(*kept, tolerance, config_.min_cluster_size, config_.max_cluster_size);
+      ASSERT_EQ(ours.size(), reference.size()) << "keep " << keep << " tolerance " << tolerance;
+      ASSERT_GE(ours.size(), 1u);
+      for (std::size_t c = 0; c < ours.size(); ++c) {
+        EXPECT_EQ(ours[c], reference[c].indices) << "cluster " << c << ", keep " << keep;
+      }
+    }
+  }
+}
 
 TEST_P(RealCapture, TablePlaneIsRemoved) {
   // The table is the dominant plane and faces the camera (d > 0 means the origin is on

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "bag_perception/types.h"
 
@@ -59,6 +60,12 @@ PlaneModel fitTablePlane(const Cloud::ConstPtr& samples, const PreprocessConfig&
 Cloud::Ptr splitAtPlane(const Cloud& input, double band, PlaneModel* plane);
 Cloud::Ptr voxelDownsample(const Cloud::ConstPtr& cloud, double leaf_size);
 Cloud::Ptr keepNearest(const Cloud& cloud, const Eigen::Vector3f& viewpoint, double fraction);
+// Euclidean clusters (connected components of "closer than tolerance"), the same sets
+// as pcl::EuclideanClusterExtraction: sorted indices per cluster, clusters with
+// min_size..max_size points, largest first. A hash grid of tolerance-sized cells finds
+// the neighbours (the 27 cells around a point) instead of a k-d tree radius search per
+// point: ~4x faster on the 2-4 k voxels of a whole bag.
+std::vector<std::vector<int>> euclideanClusters(const Cloud& cloud, double tolerance, int min_size, int max_size);
 // Largest Euclidean cluster; throws kNoCluster when none has min_cluster_size points.
 Cloud::Ptr largestCluster(const Cloud::ConstPtr& cloud, const PreprocessConfig& config,
                           int* cluster_count = nullptr);

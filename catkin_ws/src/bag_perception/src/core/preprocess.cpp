@@ -1,6 +1,7 @@
 #include "bag_perception/preprocess.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -9,7 +10,6 @@
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include "bag_perception/stage_timer.h"
@@ -129,20 +129,94 @@ Cloud::Ptr keepNearest(const Cloud& cloud, const Eigen::Vector3f& viewpoint, dou
   return out;
 }
 
+namespace {
+
+// Union-find with path halving.
+int findRoot(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> euclideanClusters(const Cloud& cloud, double tolerance, int min_size, int max_size) {
+  const int n = static_cast<int>(cloud.size());
+  std::vector<std::vector<int>> clusters;
+  if (n == 0 || !(tolerance > 0.0)) return clusters;
+  const float cell = static_cast<float>(tolerance);
+  const float tol2 = cell * cell;
+  // Cell key of every point; the points sorted by key give each cell's run.
+  std::vector<std::array<int, 3>> keys(n);
+  for (int i = 0; i < n; ++i) {
+    const Point& p = cloud.points[i];
+    keys[i] = {static_cast<int>(std::floor(p.x / cell)), static_cast<int>(std::floor(p.y / cell)),
+               static_cast<int>(std::floor(p.z / cell))};
+  }
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return keys[a] < keys[b] || (keys[a] == keys[b] && a < b); });
+  std::vector<int> run_start;
+  std::vector<std::array<int, 3>> run_key;
+  for (int k = 0; k < n; ++k) {
+    if (k == 0 || keys[order[k]] != keys[order[k - 1]]) {
+      run_start.push_back(k);
+      run_key.push_back(keys[order[k]]);
+    }
+  }
+  run_start.push_back(n);
+  auto findRun = [&](const std::array<int, 3>& key) {
+    const auto it = std::lower_bound(run_key.begin(), run_key.end(), key);
+    return it != run_key.end() && *it == key ? static_cast<int>(it - run_key.begin()) : -1;
+  };
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (std::size_t r = 0; r + 1 < run_start.size(); ++r) {
+    const std::array<int, 3>& key = run_key[r];
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::array<int, 3> other{key[0] + dx, key[1] + dy, key[2] + dz};
+          if (other < key) continue;  // each pair of cells once
+          const int o = other == key ? static_cast<int>(r) : findRun(other);
+          if (o < 0) continue;
+          for (int a = run_start[r]; a < run_start[r + 1]; ++a) {
+            const Eigen::Vector3f pa = cloud.points[order[a]].getVector3fMap();
+            for (int b = (o == static_cast<int>(r) ? a + 1 : run_start[o]); b < run_start[o + 1]; ++b) {
+              if ((cloud.points[order[b]].getVector3fMap() - pa).squaredNorm() > tol2) continue;
+              const int ra = findRoot(parent, order[a]), rb = findRoot(parent, order[b]);
+              if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+            }
+          }
+        }
+      }
+    }
+  }
+  std::vector<int> slot(n, -1);
+  for (int i = 0; i < n; ++i) {  // ascending i: indices come out sorted per cluster
+    const int root = findRoot(parent, i);
+    if (slot[root] < 0) {
+      slot[root] = static_cast<int>(clusters.size());
+      clusters.emplace_back();
+    }
+    clusters[slot[root]].push_back(i);
+  }
+  clusters.erase(std::remove_if(clusters.begin(), clusters.end(),
+                                [&](const std::vector<int>& c) {
+                                  return static_cast<int>(c.size()) < min_size || static_cast<int>(c.size()) > max_size;
+                                }),
+                 clusters.end());
+  std::stable_sort(clusters.begin(), clusters.end(),
+                   [](const std::vector<int>& a, const std::vector<int>& b) { return a.size() > b.size(); });
+  return clusters;
+}
+
 Cloud::Ptr largestCluster(const Cloud::ConstPtr& cloud, const PreprocessConfig& config,
                           int* cluster_count) {
-  std::vector<pcl::PointIndices> clusters;
-  if (!cloud->empty()) {
-    pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>(false));
-    tree->setInputCloud(cloud);
-    pcl::EuclideanClusterExtraction<Point> extraction;
-    extraction.setClusterTolerance(config.cluster_tolerance);
-    extraction.setMinClusterSize(config.min_cluster_size);
-    extraction.setMaxClusterSize(config.max_cluster_size);
-    extraction.setSearchMethod(tree);
-    extraction.setInputCloud(cloud);
-    extraction.extract(clusters);
-  }
+  const std::vector<std::vector<int>> clusters =
+      euclideanClusters(*cloud, config.cluster_tolerance, config.min_cluster_size, config.max_cluster_size);
   if (cluster_count != nullptr) *cluster_count = static_cast<int>(clusters.size());
   if (clusters.empty()) {
     throw PerceptionError(ErrorCode::kNoCluster,
@@ -150,12 +224,9 @@ Cloud::Ptr largestCluster(const Cloud::ConstPtr& cloud, const PreprocessConfig& 
                               " points among " + std::to_string(cloud->size()) +
                               " points above the table (min_cluster_size)");
   }
-  const auto largest = std::max_element(
-      clusters.begin(), clusters.end(),
-      [](const pcl::PointIndices& a, const pcl::PointIndices& b) { return a.indices.size() < b.indices.size(); });
   Cloud::Ptr out(new Cloud);
-  out->reserve(largest->indices.size());
-  for (int i : largest->indices) out->push_back(cloud->points[i]);
+  out->reserve(clusters.front().size());
+  for (int i : clusters.front()) out->push_back(cloud->points[i]);
   out->header = cloud->header;
   return out;
 }

@@ -11,11 +11,11 @@
 #include <pcl/PointIndices.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
-#include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <pcl/search/kdtree.h>
 
+#include "bag_perception/preprocess.h"
 #include "bag_perception/stage_timer.h"
 
 namespace bag_perception {
@@ -189,22 +189,12 @@ Cloud::ConstPtr removeSupport(const Cloud::ConstPtr& cloud, const Eigen::Vector3
   for (const auto& p : cloud->points) {
     if (plane.signedDistance(p.getVector3fMap()) > clearance) rest->push_back(p);
   }
-  pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>(false));
-  tree->setInputCloud(rest);
-  std::vector<pcl::PointIndices> clusters;
-  pcl::EuclideanClusterExtraction<Point> extraction;
-  extraction.setClusterTolerance(config.cluster_tolerance);
-  extraction.setMinClusterSize(30);
-  extraction.setSearchMethod(tree);
-  extraction.setInputCloud(rest);
-  extraction.extract(clusters);
+  const std::vector<std::vector<int>> clusters =
+      euclideanClusters(*rest, config.cluster_tolerance, 30, std::numeric_limits<int>::max());
   if (clusters.empty()) return cloud;
-  const auto largest = std::max_element(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) {
-    return a.indices.size() < b.indices.size();
-  });
   Cloud::Ptr out(new Cloud);
-  out->reserve(largest->indices.size());
-  for (int i : largest->indices) out->push_back(rest->points[i]);
+  out->reserve(clusters.front().size());
+  for (int i : clusters.front()) out->push_back(rest->points[i]);
   out->header = cloud->header;
   *removed = true;
   *support_normal = plane.normal;

@@ -4,6 +4,7 @@
 // prints one JSON array.
 //   pipeline_bench [--repeat N] [--out-dir DIR] CLOUD.pcd...
 #include <algorithm>
+#include <chrono>
 #include <iostream>
 #include <map>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include <pcl/io/pcd_io.h>
 
+#include "bag_perception/fusion.h"
 #include "bag_perception/grasp.h"
 #include "bag_perception/preprocess.h"
 #include "bag_perception/report.h"
@@ -63,6 +65,23 @@ nlohmann::json timeCloud(const bp::Cloud& cloud, bp::Strategy strategy, int repe
           {"total_median_ms", median(totals)}, {"grasp", grasp}};
 }
 
+// Depth fusion of `frames` copies of the cloud (per-pixel median), the per-frame cost the
+// fused variant adds before preprocessing.
+nlohmann::json timeFusion(const bp::Cloud::Ptr& cloud, int frames, int repeat) {
+  bp::FusionConfig config;
+  config.frames = frames;
+  const std::vector<bp::Cloud::ConstPtr> window(frames, cloud);
+  std::vector<double> totals;
+  for (int i = 0; i < repeat; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bp::Cloud::Ptr fused = bp::fuseFrames(window, config);
+    totals.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    if (fused->size() != cloud->size()) throw std::runtime_error("fusion changed the cloud size");
+  }
+  return {{"strategy", "fusion_" + std::to_string(frames) + "_median"}, {"stage_median_ms", {{"fusion", median(totals)}}},
+          {"total_median_ms", median(totals)}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,7 +106,11 @@ int main(int argc, char** argv) {
       return 1;
     }
     const std::string stem = path.substr(path.find_last_of('/') + 1, path.size() - path.find_last_of('/') - 5);
-    for (const auto& size : std::vector<std::pair<int, int>>{{static_cast<int>(capture->width), static_cast<int>(capture->height)}, {848, 480}, {1280, 720}}) {
+    std::vector<std::pair<int, int>> sizes{{static_cast<int>(capture->width), static_cast<int>(capture->height)}};
+    for (const auto& more : std::vector<std::pair<int, int>>{{848, 480}, {1280, 720}}) {
+      if (std::find(sizes.begin(), sizes.end(), more) == sizes.end()) sizes.push_back(more);
+    }
+    for (const auto& size : sizes) {
       const bp::Cloud::Ptr cloud = resample(*capture, size.first, size.second);
       std::string written;
       if (!out_dir.empty()) {
@@ -112,6 +135,11 @@ int main(int argc, char** argv) {
         row["pcd"] = written;
         report.push_back(row);
       }
+      nlohmann::json fusion = timeFusion(cloud, 5, repeat);
+      fusion["cloud"] = stem;
+      fusion["resolution"] = std::to_string(size.first) + "x" + std::to_string(size.second);
+      fusion["pcd"] = written;
+      report.push_back(fusion);
     }
   }
   std::cout << report.dump(2) << std::endl;
