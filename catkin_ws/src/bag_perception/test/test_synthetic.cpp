@@ -1,5 +1,6 @@
 // Core pipeline on ray-cast scenes with exact geometry: table + box (flat top found,
 // normals within 2 deg), a tilted table, a sphere patch (curvature vs theory), bad input.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -237,4 +238,33 @@ TEST(BadInput, BadConfigIsRejected) {
     EXPECT_EQ(e.code(), bp::ErrorCode::kBadConfig);
     EXPECT_NE(std::string(e.what()).find("voxel_leaf_size"), std::string::npos);
   }
+}
+
+TEST(EuclideanClusters, ChainsBlobsAndSizeLimits) {
+  // A chain of 40 points 19 mm apart (one cluster at 20 mm tolerance, 40 singletons at
+  // 10 mm), and a 5x5x5 blob (5 mm lattice) 30 mm beyond the chain's end.
+  bp::Cloud cloud;
+  for (int i = 0; i < 40; ++i) cloud.push_back(bp::Point(0.019f * i, 0.0f, 0.5f));
+  const float x0 = 0.019f * 39 + 0.030f + 0.02f;  // blob's near face 30 mm away
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 5; ++k) cloud.push_back(bp::Point(x0 - 0.005f * i, 0.005f * j, 0.5f + 0.005f * k));
+  auto clusters = bp::euclideanClusters(cloud, 0.02, 1, 1000);
+  ASSERT_EQ(clusters.size(), 2u);
+  EXPECT_EQ(clusters[0].size(), 125u);  // largest first
+  EXPECT_EQ(clusters[0].front(), 40);    // indices sorted
+  EXPECT_EQ(clusters[1].size(), 40u);
+  EXPECT_TRUE(std::is_sorted(clusters[1].begin(), clusters[1].end()));
+  // 10 mm: the chain falls apart into singletons, which min_size 2 drops.
+  clusters = bp::euclideanClusters(cloud, 0.01, 2, 1000);
+  ASSERT_EQ(clusters.size(), 1u);
+  EXPECT_EQ(clusters[0].size(), 125u);
+  // max_size drops the blob; 35 mm joins everything.
+  EXPECT_EQ(bp::euclideanClusters(cloud, 0.02, 1, 100).size(), 1u);
+  EXPECT_EQ(bp::euclideanClusters(cloud, 0.035, 1, 1000).front().size(), 165u);
+  // Negative coordinates and an empty cloud.
+  bp::Cloud mirrored;
+  for (const auto& p : cloud.points) mirrored.push_back(bp::Point(-p.x, -p.y, -p.z));
+  EXPECT_EQ(bp::euclideanClusters(mirrored, 0.02, 1, 1000).size(), 2u);
+  EXPECT_TRUE(bp::euclideanClusters(bp::Cloud(), 0.02, 1, 1000).empty());
 }
