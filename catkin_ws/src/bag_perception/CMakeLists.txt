@@ -77,7 +77,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_fusion.cpp)
   target_link_libraries(test_core bag_perception_core)
   target_compile_definitions(test_core PRIVATE
-    BAGPICK_DEFAULT_REAL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/real")
+    BAGPICK_DEFAULT_REAL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/real"
+    BAGPICK_PACKAGE_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
 
   # The real captures live beside the project (../shared/data/real or
   # $BAGPICK_REAL_DATA), never in it; a clone without them skips these, saying why.

@@ -1,3 +1,7 @@
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "bag_perception/parameters.h"
@@ -43,4 +47,26 @@ TEST(Parameters, ValidationNamesTheField) {
   EXPECT_EQ(bp::validate(config.grasp).rfind("query_radius", 0), 0u);
   EXPECT_EQ(bp::validate(bp::PipelineConfig().preprocess), "");
   EXPECT_EQ(bp::validate(bp::PipelineConfig().grasp), "");
+}
+
+TEST(Parameters, EveryParameterIsDocumentedInTheReadmeWithItsDefault) {
+  // The nodelets read every name of the table; the README's parameter table must list
+  // each as `~name` with the built-in default in the next column.
+  std::ifstream in(BAGPICK_PACKAGE_README);
+  ASSERT_TRUE(in.good()) << BAGPICK_PACKAGE_README;
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string readme = text.str();
+  bp::PipelineConfig config;
+  for (const auto* list : {&bp::preprocessParameters(), &bp::graspParameters()}) {
+    for (const auto& p : *list) {
+      const std::string row = "| `~" + p.name + "` | ";
+      const auto at = readme.find(row);
+      ASSERT_NE(at, std::string::npos) << p.name << " is not in the README's parameter table";
+      double value = 0.0;
+      ASSERT_TRUE(bp::getParameter(config, p.name, &value));
+      const std::string cell = readme.substr(at + row.size(), readme.find(" |", at + row.size()) - at - row.size());
+      EXPECT_NEAR(std::stod(cell), value, 1e-9 + 1e-6 * std::abs(value)) << p.name << ": README says " << cell;
+    }
+  }
 }
