@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp nodelet pluginlib sensor_msgs geometry_msgs message_filters
+  roscpp nodelet pluginlib sensor_msgs geometry_msgs std_msgs message_filters
   pcl_conversions tf2 tf2_ros tf2_geometry_msgs bag_msgs)
 find_package(PCL REQUIRED COMPONENTS common io search kdtree features filters sample_consensus segmentation)
 find_package(Eigen3 REQUIRED)
@@ -90,10 +90,11 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/nodelets_pipeline.test ARGS cloud:=table_scene_mug_stereo_textured)
     add_rostest(test/nodelets_pipeline.test ARGS cloud:=milk_cartoon_all_small_clorox)
     add_rostest(test/nodelets_yolo_box.test)
+    add_rostest(test/nodelets_seal_aware.test)
+    add_rostest(test/nodelets_exclusion.test)
   else()
     message(WARNING "bag_perception: real captures not found in ${REAL_DATA}; "
                     "skipping the real-capture rostests (set BAGPICK_REAL_DATA)")
   endif()
   add_rostest(test/nodelets_bad_input.test)
-  add_rostest(test/nodelets_seal_aware.test)
 endif()

@@ -13,6 +13,7 @@
   <depend>pluginlib</depend>
   <depend>sensor_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>std_msgs</depend>
   <depend>message_filters</depend>
   <depend>pcl_conversions</depend>
   <depend>tf2</depend>

@@ -268,3 +268,37 @@ TEST(EuclideanClusters, ChainsBlobsAndSizeLimits) {
   EXPECT_EQ(bp::euclideanClusters(mirrored, 0.02, 1, 1000).size(), 2u);
   EXPECT_TRUE(bp::euclideanClusters(bp::Cloud(), 0.02, 1, 1000).empty());
 }
+
+TEST(ClusterExclusion, PassesOverAnExcludedBagAndSaysWhenNoneIsLeft) {
+  // Two boxes on the table: the larger is the bag until its centre is excluded.
+  bt::Scene scene;
+  scene.boxes.push_back(bt::boxOnTable(scene, {-0.12f, 0.0f}, {0.16f, 0.12f, 0.04f}, 0.0f));
+  scene.boxes.push_back(bt::boxOnTable(scene, {0.12f, 0.0f}, {0.10f, 0.08f, 0.04f}, 0.0f));
+  const bp::Cloud::Ptr cloud = bt::render(scene);
+  bp::PreprocessConfig config;
+  config.keep_nearest_fraction = 1.0;
+  auto centre = [](const bp::Cloud& c) {
+    Eigen::Vector3f m = Eigen::Vector3f::Zero();
+    for (const auto& p : c.points) m += p.getVector3fMap();
+    return Eigen::Vector3f(m / static_cast<float>(c.size()));
+  };
+  const bp::PreprocessResult first = bp::preprocess(*cloud, config);
+  ASSERT_EQ(first.clusters, 2);
+  EXPECT_EQ(first.excluded_clusters, 0);
+  const Eigen::Vector3f big = centre(*first.bag_cloud);
+  EXPECT_LT((big - scene.boxes[0].centre).norm(), 0.04f);  // top face + sides: above the centre
+  // A point 3 cm from the big box's cluster centroid (a failed grasp on it): the other box.
+  config.exclude_points = {big + Eigen::Vector3f(0.03f, 0.0f, 0.0f)};
+  const bp::PreprocessResult second = bp::preprocess(*cloud, config);
+  EXPECT_EQ(second.excluded_clusters, 1);
+  EXPECT_LT((centre(*second.bag_cloud) - scene.boxes[1].centre).norm(), 0.04f);
+  // Both excluded: kNoCluster, saying why.
+  config.exclude_points.push_back(centre(*second.bag_cloud));
+  try {
+    bp::preprocess(*cloud, config);
+    FAIL() << "no exception";
+  } catch (const bp::PerceptionError& e) {
+    EXPECT_EQ(e.code(), bp::ErrorCode::kNoCluster);
+    EXPECT_NE(std::string(e.what()).find("exclude_radius"), std::string::npos);
+  }
+}

@@ -11,7 +11,7 @@ import rospy
 import tf2_ros
 from bag_msgs.msg import GraspCandidates, SceneTruth
 from bag_msgs.srv import CheckGrasp, CheckGraspRequest, Pick, PickRanked
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PointStamped, PoseStamped
 from sensor_msgs.msg import CameraInfo, Image, PointCloud2
 
 from bag_sim import ros_io
@@ -79,6 +79,7 @@ class TrialDriver:
         self.methods = methods or {s: (s, 1) for s in strategies}
         self.fused, self.fusion_frames, self.frame_gap = set(fused), fusion_frames, frame_gap
         self.sent_at = {}
+        self._exclusion_pubs = {}
         self.pose_timeout = pose_timeout
         self.cam = d435(width, height)
         self.pubs = {topic: rospy.Publisher(topic, PointCloud2 if topic == ros_io.TOPICS["points"] else
@@ -227,30 +228,64 @@ class TrialDriver:
         self.sent_at.clear()
         return answer
 
+    def exclusion_publishers(self, strategy):
+        """(exclude, clear_exclusions) publishers of the Preprocess nodelet feeding `strategy`."""
+        from std_msgs.msg import Empty
+        from .session import preprocess_node
+        node = preprocess_node(strategy)
+        if node not in self._exclusion_pubs:
+            self._exclusion_pubs[node] = (rospy.Publisher(f"/{node}/exclude", PointStamped, queue_size=10),
+                                          rospy.Publisher(f"/{node}/clear_exclusions", Empty, queue_size=1))
+            deadline = time.monotonic() + 10.0
+            while any(p.get_num_connections() == 0 for p in self._exclusion_pubs[node]):
+                if time.monotonic() > deadline:
+                    raise RuntimeError(f"/{node} does not subscribe to its exclusion topics")
+                time.sleep(0.05)
+        return self._exclusion_pubs[node]
+
     def clear_table(self, trial, method, max_picks_per_bag=2):
         """Picks the bags of a multi-bag scene one after another with `method`, perceiving
-        anew after each pick, until the table is empty, perception finds nothing, or
-        max_picks_per_bag * n_bags picks were tried. A picked bag leaves the scene (the
-        one whose centre of mass is nearest the grasp); a failed pick leaves it as it was."""
+        anew after each pick, until the table is empty or perception finds no bag left.
+        A picked bag leaves the scene (the one whose centre of mass is nearest the grasp);
+        a failed pick leaves it as it was, and after max_picks_per_bag failed picks on one
+        bag the task passes over it: its grasp point goes to the Preprocess nodelet's
+        `~exclude`, so the next perception takes the largest other bag."""
         import numpy as np
+        from std_msgs.msg import Empty
         strategy, attempts = self.methods[method]
+        exclude, clear = self.exclusion_publishers(strategy)
+        clear.publish(Empty())
         spec = multibag_spec(trial)
-        picks = []
+        picks, failures = [], {}
         for k in range(max_picks_per_bag * trial.n_bags):
             if not spec["bags"]:
                 break
             scene = build_scene(spec)
             scene_id = f"{trial.scene_id}_k{k}"
+            time.sleep(0.1)  # the exclusion reaches the nodelet before the frame
             answer = self.perceive(scene_id, scene, strategy, seed=trial.seed * 10 + k)
             if answer is None:
                 break
             row = self.pick_each({strategy: answer}, dict(scene_id=scene_id), only=method)[0]
             row.update(n_bags=trial.n_bags, bags_left=len(spec["bags"]), pick=k)
             picks.append(row)
+            if row.get("x") is None or row.get("y") is None:
+                continue
+            grasp = np.array([row["x"], row["y"]])
+            nearest = int(np.argmin([np.linalg.norm(b.com_world[:2] - grasp) for b in scene.bags]))
             if row["success"]:
-                grasp = np.array([row["x"], row["y"]])
-                nearest = int(np.argmin([np.linalg.norm(b.com_world[:2] - grasp) for b in scene.bags]))
                 spec = dict(spec, bags=[b for i, b in enumerate(spec["bags"]) if i != nearest])
+                continue
+            bag_id = spec["bags"][nearest]["seed"]
+            failures[bag_id] = failures.get(bag_id, 0) + 1
+            if failures[bag_id] >= max_picks_per_bag:
+                point = PointStamped()
+                point.header.frame_id = answer[0].header.frame_id
+                point.header.stamp = rospy.Time(0)
+                point.point.x, point.point.y, point.point.z = row["x"], row["y"], row["z"]
+                exclude.publish(point)
+                row["passed_over"] = True
+        clear.publish(Empty())
         return picks, len(spec["bags"])
 
     def run_rosbag(self, bag_path, rosbag_args=()):

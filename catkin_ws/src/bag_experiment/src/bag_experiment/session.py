@@ -17,6 +17,11 @@ BEYOND_PREPROCESS = {"seal_aware": ("preprocess_all", []),
                      "seal_aware_fused": ("preprocess_fused", [f"_fusion_frames:={FUSION_FRAMES}"])}
 
 
+def preprocess_node(strategy):
+    """Name of the Preprocess nodelet that feeds `strategy`'s Grasp nodelet."""
+    return BEYOND_PREPROCESS[strategy][0] if strategy in BEYOND_PREPROCESS else "preprocess"
+
+
 def session_commands(strategies, time_scale):
     """(name, argv) of every node, in start order. The same lines are in the README."""
     cmds = [

@@ -29,6 +29,11 @@ struct PreprocessConfig {
   double cluster_tolerance = 0.02;
   int min_cluster_size = 30;
   int max_cluster_size = 1000000;
+  // Clusters to pass over (multi-bag picking: a bag that would not seal): a cluster whose
+  // centroid lies within exclude_radius (m) of one of exclude_points (cloud frame) is
+  // skipped and the largest other one is the bag. Empty = the largest cluster.
+  std::vector<Eigen::Vector3f> exclude_points;
+  double exclude_radius = 0.06;
   // Camera centre in the cloud's frame (the optical frame origin for a D435 cloud).
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
 };
@@ -44,6 +49,7 @@ struct PreprocessResult {
   int voxel_points = 0;
   int kept_points = 0;          // after keep_nearest_fraction
   int clusters = 0;
+  int excluded_clusters = 0;    // passed over for exclude_points
   StageTimings timings;
 };
 
@@ -66,8 +72,9 @@ Cloud::Ptr keepNearest(const Cloud& cloud, const Eigen::Vector3f& viewpoint, dou
 // the neighbours (the 27 cells around a point) instead of a k-d tree radius search per
 // point: ~4x faster on the 2-4 k voxels of a whole bag.
 std::vector<std::vector<int>> euclideanClusters(const Cloud& cloud, double tolerance, int min_size, int max_size);
-// Largest Euclidean cluster; throws kNoCluster when none has min_cluster_size points.
+// Largest Euclidean cluster not excluded by config.exclude_points; throws kNoCluster
+// when none has min_cluster_size points or every one is excluded.
 Cloud::Ptr largestCluster(const Cloud::ConstPtr& cloud, const PreprocessConfig& config,
-                          int* cluster_count = nullptr);
+                          int* cluster_count = nullptr, int* excluded_count = nullptr);
 
 }  // namespace bag_perception

@@ -26,6 +26,7 @@ const std::map<std::string, Accessor>& accessors() {
       {"cluster_tolerance", {[](PipelineConfig& c) -> double& { return c.preprocess.cluster_tolerance; }, nullptr}},
       {"min_cluster_size", {nullptr, [](PipelineConfig& c) -> int& { return c.preprocess.min_cluster_size; }}},
       {"max_cluster_size", {nullptr, [](PipelineConfig& c) -> int& { return c.preprocess.max_cluster_size; }}},
+      {"exclude_radius", {[](PipelineConfig& c) -> double& { return c.preprocess.exclude_radius; }, nullptr}},
       {"normal_radius", {[](PipelineConfig& c) -> double& { return c.grasp.normals.normal_radius; }, nullptr}},
       {"curvature_neighbours", {nullptr, [](PipelineConfig& c) -> int& { return c.grasp.normals.curvature_neighbours; }}},
       {"query_radius", {[](PipelineConfig& c) -> double& { return c.grasp.scoring.query_radius; }, nullptr}},
@@ -77,6 +78,7 @@ const std::vector<ParameterInfo>& preprocessParameters() {
       {"cluster_tolerance", false, "Euclidean cluster distance d_th (m), eq. 1"},
       {"min_cluster_size", true, "smallest cluster accepted as the bag (points)"},
       {"max_cluster_size", true, "largest cluster considered (points)"},
+      {"exclude_radius", false, "a cluster whose centroid is this close (m) to an excluded point is passed over"},
   };
   return params;
 }

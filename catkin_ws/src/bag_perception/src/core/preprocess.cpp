@@ -34,6 +34,8 @@ std::string validate(const PreprocessConfig& c) {
     err << "cluster_tolerance must be in (0, 0.5] m, got " << c.cluster_tolerance;
   else if (c.min_cluster_size < 1)
     err << "min_cluster_size must be >= 1, got " << c.min_cluster_size;
+  else if (!(c.exclude_radius > 0.0 && c.exclude_radius <= 1.0))
+    err << "exclude_radius must be in (0, 1] m, got " << c.exclude_radius;
   else if (c.max_cluster_size < c.min_cluster_size)
     err << "max_cluster_size must be >= min_cluster_size, got " << c.max_cluster_size;
   else if (!c.viewpoint.allFinite())
@@ -214,7 +216,7 @@ std::vector<std::vector<int>> euclideanClusters(const Cloud& cloud, double toler
 }
 
 Cloud::Ptr largestCluster(const Cloud::ConstPtr& cloud, const PreprocessConfig& config,
-                          int* cluster_count) {
+                          int* cluster_count, int* excluded_count) {
   const std::vector<std::vector<int>> clusters =
       euclideanClusters(*cloud, config.cluster_tolerance, config.min_cluster_size, config.max_cluster_size);
   if (cluster_count != nullptr) *cluster_count = static_cast<int>(clusters.size());
@@ -224,11 +226,28 @@ Cloud::Ptr largestCluster(const Cloud::ConstPtr& cloud, const PreprocessConfig& 
                               " points among " + std::to_string(cloud->size()) +
                               " points above the table (min_cluster_size)");
   }
-  Cloud::Ptr out(new Cloud);
-  out->reserve(clusters.front().size());
-  for (int i : clusters.front()) out->push_back(cloud->points[i]);
-  out->header = cloud->header;
-  return out;
+  const float radius = static_cast<float>(config.exclude_radius);
+  int excluded = 0;
+  for (const auto& cluster : clusters) {  // largest first
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (int i : cluster) centroid += cloud->points[i].getVector3fMap();
+    centroid /= static_cast<float>(cluster.size());
+    const bool skip = std::any_of(config.exclude_points.begin(), config.exclude_points.end(),
+                                  [&](const Eigen::Vector3f& e) { return (e - centroid).norm() <= radius; });
+    if (skip) {
+      ++excluded;
+      continue;
+    }
+    if (excluded_count != nullptr) *excluded_count = excluded;
+    Cloud::Ptr out(new Cloud);
+    out->reserve(cluster.size());
+    for (int i : cluster) out->push_back(cloud->points[i]);
+    out->header = cloud->header;
+    return out;
+  }
+  if (excluded_count != nullptr) *excluded_count = excluded;
+  throw PerceptionError(ErrorCode::kNoCluster, "all " + std::to_string(clusters.size()) +
+                                                   " clusters lie within exclude_radius of an excluded point");
 }
 
 PreprocessResult preprocess(const Cloud& input, const PreprocessConfig& config) {
@@ -267,7 +286,7 @@ PreprocessResult preprocess(const Cloud& input, const PreprocessConfig& config) 
   result.kept_points = static_cast<int>(nearest->size());
   timer.mark("keep_nearest");
 
-  result.bag_cloud = largestCluster(nearest, config, &result.clusters);
+  result.bag_cloud = largestCluster(nearest, config, &result.clusters, &result.excluded_clusters);
   result.bag_cloud->header = input.header;
   timer.mark("clustering");
   return result;

@@ -1,13 +1,20 @@
 // bag_perception/Preprocess: organized camera cloud in, largest above-table cluster and
 // the table plane out. Logic lives in the core; this converts and publishes.
 #include <memory>
+#include <mutex>
 #include <stdexcept>
+#include <vector>
 
 #include <nodelet/nodelet.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <geometry_msgs/PointStamped.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Empty.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include "bag_perception/fusion.h"
 #include "bag_perception/preprocess.h"
@@ -35,7 +42,46 @@ class PreprocessNodelet : public nodelet::Nodelet {
     bag_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("bag_cloud", 1);
     table_pub_ = pnh.advertise<bag_msgs::PlaneCoefficients>("table", 1);
     cloud_sub_ = nh.subscribe("camera/depth/color/points", 1, &PreprocessNodelet::onCloud, this);
+    // Multi-bag picking: a task node passes over a bag that would not seal.
+    exclude_sub_ = pnh.subscribe("exclude", 10, &PreprocessNodelet::onExclude, this);
+    clear_sub_ = pnh.subscribe("clear_exclusions", 1, &PreprocessNodelet::onClearExclusions, this);
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     NODELET_INFO_STREAM("listening on " << cloud_sub_.getTopic());
+  }
+
+  void onExclude(const geometry_msgs::PointStampedConstPtr& msg) {
+    const Eigen::Vector3d p(msg->point.x, msg->point.y, msg->point.z);
+    if (!p.allFinite() || msg->header.frame_id.empty()) {
+      log_->error("bad_exclude", "exclude point must be finite with a frame_id; ignored");
+      return;
+    }
+    std::lock_guard<std::mutex> lock(exclude_mutex_);
+    excluded_.push_back(*msg);
+    NODELET_INFO_STREAM("passing over the cluster at " << p.transpose() << " (" << msg->header.frame_id << "), "
+                                                        << excluded_.size() << " excluded");
+  }
+
+  void onClearExclusions(const std_msgs::EmptyConstPtr&) {
+    std::lock_guard<std::mutex> lock(exclude_mutex_);
+    excluded_.clear();
+  }
+
+  // The excluded points in the cloud's frame (latest TF); a point without a transform is
+  // left out this time, and said so.
+  std::vector<Eigen::Vector3f> excludedIn(const std::string& frame) {
+    std::lock_guard<std::mutex> lock(exclude_mutex_);
+    std::vector<Eigen::Vector3f> out;
+    for (const auto& e : excluded_) {
+      try {
+        const Eigen::Isometry3d T =
+            tf2::transformToEigen(tf_buffer_->lookupTransform(frame, e.header.frame_id, ros::Time(0)));
+        out.push_back((T * Eigen::Vector3d(e.point.x, e.point.y, e.point.z)).cast<float>());
+      } catch (const tf2::TransformException& ex) {
+        log_->error("exclude_tf", std::string("exclude point not used: ") + ex.what());
+      }
+    }
+    return out;
   }
 
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
@@ -48,7 +94,9 @@ class PreprocessNodelet : public nodelet::Nodelet {
       Cloud::Ptr cloud = toCloud(*msg);
       // Depth fusion over the last fusion_frames organized clouds (1 = off).
       if (config_.fusion.frames > 1 && cloud->isOrganized()) cloud = fusion_->push(cloud);
-      const PreprocessResult result = preprocess(*cloud, config_.preprocess);
+      PreprocessConfig config = config_.preprocess;
+      config.exclude_points = excludedIn(msg->header.frame_id);
+      const PreprocessResult result = preprocess(*cloud, config);
       sensor_msgs::PointCloud2Ptr out(new sensor_msgs::PointCloud2);
       pcl::toROSMsg(*result.bag_cloud, *out);
       out->header = msg->header;
@@ -63,7 +111,11 @@ class PreprocessNodelet : public nodelet::Nodelet {
   PipelineConfig config_;
   std::unique_ptr<CauseThrottledLog> log_;
   std::unique_ptr<TemporalFusion> fusion_;
-  ros::Subscriber cloud_sub_;
+  ros::Subscriber cloud_sub_, exclude_sub_, clear_sub_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::mutex exclude_mutex_;
+  std::vector<geometry_msgs::PointStamped> excluded_;
   ros::Publisher bag_pub_, table_pub_;
 };
 
