@@ -72,11 +72,13 @@ def main():
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--every", type=int, default=1, help="every n-th scene of the grid")
     ap.add_argument("--random-only", action="store_true", help="only the random tilts on stones")
+    ap.add_argument("--tilt", type=float, help="only the platform scenes of this tilt (deg)")
     ap.add_argument("--set", action="append", default=[], help="grasp_cli parameter override")
     ap.add_argument("--out", help="one JSON line per scene")
     a = ap.parse_args()
     cam = d435(848, 480)
-    trials = [t for t in paper_grid(0, a.repeat) if a.size in ("all", t.size) and (not a.random_only or t.random)][:: a.every]
+    trials = [t for t in paper_grid(0, a.repeat) if a.size in ("all", t.size) and (not a.random_only or t.random)
+              and (a.tilt is None or (not t.random and t.tilt_deg == a.tilt))][:: a.every]
     tmp = tempfile.mkdtemp(prefix="seal_check_")
     log = open(a.out, "w") if a.out else None
     ok = collections.Counter()

@@ -584,6 +584,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   std::vector<unsigned char> visited(body->size(), 0);
   std::vector<int> sphere;
   std::vector<float> sq;
+  float turn_scale = 1.0f;  // of max_approach_tilt, see the search below
   // Scores body point i as a cup centre. The cup axis starts as the normal of the
   // points under the cup (PCA of the neighbourhood) and becomes the rim plane's normal.
   auto evaluate = [&](std::size_t i) {
@@ -623,7 +624,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
         const Eigen::Vector3f seat = rim.plane_normal.dot(axis) < 0 ? Eigen::Vector3f(-rim.plane_normal)
                                                                     : rim.plane_normal;
         const float off = std::acos(std::clamp(seat.dot(up), -1.0f, 1.0f));
-        const float turn = std::min(off, static_cast<float>(config.max_approach_tilt));
+        const float turn = std::min(off, turn_scale * static_cast<float>(config.max_approach_tilt));
         Eigen::Vector3f final_axis = seat;
         if (turn > 1e-4f && off > 1e-4f) {
           const Eigen::Vector3f k_axis = seat.cross(up).normalized();
@@ -700,16 +701,6 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
     terms.push_back(t);
     tier.push_back(t.valid ? 0 : (projected ? 1 : 2));
   };
-  // Coarse: the lattice of every candidate_stride-th cell.
-  for (std::size_t i = 0; i < body->size(); ++i) {
-    int c;
-    if (grid.cell(body->points[i].getVector3fMap(), &c) && grid.onLattice(c, config.candidate_stride)) evaluate(i);
-  }
-  timer.mark("rim_projection");
-  if (candidates.empty()) {
-    throw PerceptionError(ErrorCode::kNoCandidate, "no bag point falls on the candidate lattice among " +
-                                                       std::to_string(body->size()) + " points");
-  }
   // Valid first, then those whose rim was projected, then the rest; by total within a
   // tier (an invalid candidate closest to every limit first); ties by index.
   auto better = [&](int a, int b) {
@@ -717,23 +708,46 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
     if (terms[a].total != terms[b].total) return terms[a].total < terms[b].total;
     return a < b;
   };
-  // Fine: every point between the lattice nodes around the best refine_candidates.
-  if (config.candidate_stride > 1 && config.refine_candidates > 0) {
-    std::vector<int> order(candidates.size());
-    std::iota(order.begin(), order.end(), 0);
-    const std::size_t best = std::min<std::size_t>(order.size(), config.refine_candidates);
-    std::partial_sort(order.begin(), order.begin() + best, order.end(), better);
-    const float reach = static_cast<float>(config.candidate_stride * config.grid_resolution);
-    std::vector<int> around;
-    for (std::size_t r = 0; r < best; ++r) {
-      if (tier[order[r]] == 2) break;
-      tree->radiusSearch(body->points[candidates[order[r]].index], reach, around, sq);
-      for (int i : around) {
-        if (!visited[i]) evaluate(static_cast<std::size_t>(i));
-      }
+  // The search, with the approach turned by the full max_approach_tilt first. When no
+  // candidate passes, again with half the turn, then none: on a steep small dome the
+  // turned rim's stretch and interior rise can leave no patch that seals, while the
+  // rim plane's own normal still has one.
+  for (const float scale : {1.0f, 0.5f, 0.0f}) {
+    turn_scale = scale;
+    candidates.clear();
+    terms.clear();
+    tier.clear();
+    std::fill(visited.begin(), visited.end(), 0);
+    // Coarse: the lattice of every candidate_stride-th cell.
+    for (std::size_t i = 0; i < body->size(); ++i) {
+      int c;
+      if (grid.cell(body->points[i].getVector3fMap(), &c) && grid.onLattice(c, config.candidate_stride)) evaluate(i);
     }
-    timer.mark("refinement");
+    timer.mark("rim_projection");
+    if (candidates.empty()) {
+      throw PerceptionError(ErrorCode::kNoCandidate, "no bag point falls on the candidate lattice among " +
+                                                         std::to_string(body->size()) + " points");
+    }
+    // Fine: every point between the lattice nodes around the best refine_candidates.
+    if (config.candidate_stride > 1 && config.refine_candidates > 0) {
+      std::vector<int> order(candidates.size());
+      std::iota(order.begin(), order.end(), 0);
+      const std::size_t best = std::min<std::size_t>(order.size(), config.refine_candidates);
+      std::partial_sort(order.begin(), order.begin() + best, order.end(), better);
+      const float reach = static_cast<float>(config.candidate_stride * config.grid_resolution);
+      std::vector<int> around;
+      for (std::size_t r = 0; r < best; ++r) {
+        if (tier[order[r]] == 2) break;
+        tree->radiusSearch(body->points[candidates[order[r]].index], reach, around, sq);
+        for (int i : around) {
+          if (!visited[i]) evaluate(static_cast<std::size_t>(i));
+        }
+      }
+      timer.mark("refinement");
+    }
+    if (std::find(tier.begin(), tier.end(), 0) != tier.end() || !(config.max_approach_tilt > 0.0)) break;
   }
+  result.turn_scale = turn_scale;
   std::vector<int> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), better);
