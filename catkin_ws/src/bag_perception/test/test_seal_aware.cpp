@@ -400,3 +400,25 @@ TEST(SealAwarePipeline, RayCastBoxTopThroughTheNormalPipeline) {
   EXPECT_EQ(parsed, bp::Strategy::kSealAware);
   EXPECT_EQ(bp::toString(parsed), "seal_aware");
 }
+
+TEST(SealAwareTurn, SmallerTurnWhenTheFullTurnBreaksASealLimit) {
+  // A flat 200 x 160 mm face tilted 30 deg about x. Turned 15 deg toward the table normal
+  // the rim stretches by 1/cos 15 - 1 = 3.5 %, half the turn 1/cos 7.5 - 1 = 0.9 %. With
+  // a 2 % stretch limit no candidate passes the full turn, every one passes half of it.
+  const float tilt = 30.0f * static_cast<float>(M_PI) / 180.0f;
+  const auto cloud = heightField(-0.10f, 0.10f, -0.08f, 0.08f, 0.005f, [&](float, float y) {
+    return 0.06f + std::tan(tilt) * y;
+  });
+  bp::SealAwareConfig config;
+  config.max_perimeter_stretch = 0.02;
+  const bp::SealAwareResult r = run(cloud, config, nullptr, 50);
+  ASSERT_TRUE(r.terms.front().valid) << r.terms.front().reasons;
+  EXPECT_FLOAT_EQ(r.turn_scale, 0.5f);
+  const float half = 0.5f * static_cast<float>(config.max_approach_tilt);
+  EXPECT_NEAR(r.terms.front().approach_angle, tilt - half, 0.02f);
+  EXPECT_NEAR(r.terms.front().perimeter_stretch, 1.0f / std::cos(half) - 1.0f, 0.004f);
+  // The default limit (8 %) passes the full turn.
+  const bp::SealAwareResult full = run(cloud, bp::SealAwareConfig(), nullptr, 50);
+  EXPECT_FLOAT_EQ(full.turn_scale, 1.0f);
+  EXPECT_NEAR(full.terms.front().approach_angle, tilt - 2.0f * half, 0.02f);
+}
