@@ -13,6 +13,7 @@ from bag_msgs.msg import GraspCandidates, SceneTruth
 from bag_msgs.srv import CheckGrasp, CheckGraspRequest, Pick, PickRanked
 from geometry_msgs.msg import PointStamped, PoseStamped
 from sensor_msgs.msg import CameraInfo, Image, PointCloud2
+from std_msgs.msg import Empty
 
 from bag_sim import ros_io
 from bag_sim.camera import d435, render
@@ -230,7 +231,6 @@ class TrialDriver:
 
     def exclusion_publishers(self, strategy):
         """(exclude, clear_exclusions) publishers of the Preprocess nodelet feeding `strategy`."""
-        from std_msgs.msg import Empty
         from .session import preprocess_node
         node = preprocess_node(strategy)
         if node not in self._exclusion_pubs:
@@ -251,10 +251,14 @@ class TrialDriver:
         bag the task passes over it: its grasp point goes to the Preprocess nodelet's
         `~exclude`, so the next perception takes the largest other bag."""
         import numpy as np
-        from std_msgs.msg import Empty
         strategy, attempts = self.methods[method]
         exclude, clear = self.exclusion_publishers(strategy)
-        clear.publish(Empty())
+
+        def tell_perception(publisher, msg):
+            publisher.publish(msg)
+            time.sleep(0.1)  # another topic than the frames: let it arrive before the next frame
+
+        tell_perception(clear, Empty())
         spec = multibag_spec(trial)
         picks, failures = [], {}
         for k in range(max_picks_per_bag * trial.n_bags):
@@ -262,7 +266,6 @@ class TrialDriver:
                 break
             scene = build_scene(spec)
             scene_id = f"{trial.scene_id}_k{k}"
-            time.sleep(0.1)  # the exclusion reaches the nodelet before the frame
             answer = self.perceive(scene_id, scene, strategy, seed=trial.seed * 10 + k)
             if answer is None:
                 break
@@ -283,7 +286,7 @@ class TrialDriver:
                 point.header.frame_id = answer[0].header.frame_id
                 point.header.stamp = rospy.Time(0)
                 point.point.x, point.point.y, point.point.z = row["x"], row["y"], row["z"]
-                exclude.publish(point)
+                tell_perception(exclude, point)
                 row["passed_over"] = True
         clear.publish(Empty())
         return picks, len(spec["bags"])

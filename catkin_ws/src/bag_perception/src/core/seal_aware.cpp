@@ -582,9 +582,28 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   std::vector<GraspCandidate> candidates;
   std::vector<int> tier;  // 0 valid, 1 rim projected but rejected, 2 rejected before projection
   std::vector<unsigned char> visited(body->size(), 0);
-  std::vector<int> sphere;
   std::vector<float> sq;
   float turn_scale = 1.0f;  // of max_approach_tilt, see the search below
+  // What does not depend on the turn, per point, kept across the search passes: the
+  // points under the cup, their plane normal (the first cup axis) and the rim projected
+  // along it.
+  struct Footprint {
+    bool ready = false;
+    std::vector<int> sphere;
+    Eigen::Vector3f axis = Eigen::Vector3f::Zero();
+    RimProjection rim;
+  };
+  std::vector<Footprint> footprints(body->size());
+  auto footprintOf = [&](std::size_t i) -> const Footprint& {
+    Footprint& f = footprints[i];
+    if (!f.ready) {
+      tree->radiusSearch(body->points[i], search, f.sphere, sq);
+      f.axis = neighbourhoodNormal(*body, f.sphere, grid.e3);
+      f.rim = projectRim(*body, f.sphere, body->points[i].getVector3fMap(), f.axis, config);
+      f.ready = true;
+    }
+    return f;
+  };
   // Scores body point i as a cup centre. The cup axis starts as the normal of the
   // points under the cup (PCA of the neighbourhood) and becomes the rim plane's normal.
   auto evaluate = [&](std::size_t i) {
@@ -611,12 +630,10 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
     Eigen::Vector3f normal = grid.e3;
     const bool projected = why.empty();
     if (projected) {
-      tree->radiusSearch(body->points[i], search, sphere, sq);
-      neighbours = static_cast<int>(sphere.size());
-      Eigen::Vector3f axis = neighbourhoodNormal(*body, sphere, grid.e3);
-      RimProjection rim = projectRim(*body, sphere, p, axis, config);
-      // Re-project along the rim plane's normal when it differs from the first axis: the
-      // cup seats along that axis.
+      const Footprint& under = footprintOf(i);
+      neighbours = static_cast<int>(under.sphere.size());
+      Eigen::Vector3f axis = under.axis;
+      RimProjection rim = under.rim;
       if (rim.plane_normal.allFinite()) {
         // The cup seats along the rim plane's normal, turned toward the table normal by
         // up to max_approach_tilt: a more vertical push presses the bag onto what holds
@@ -632,7 +649,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
         }
         if (final_axis.dot(axis) < std::cos(0.02f)) {
           axis = final_axis;
-          rim = projectRim(*body, sphere, p, axis, config);
+          rim = projectRim(*body, under.sphere, p, axis, config);
         }
       }
       ++result.evaluated;
@@ -723,7 +740,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
       int c;
       if (grid.cell(body->points[i].getVector3fMap(), &c) && grid.onLattice(c, config.candidate_stride)) evaluate(i);
     }
-    timer.mark("rim_projection");
+    if (scale == 1.0f) timer.mark("rim_projection");
     if (candidates.empty()) {
       throw PerceptionError(ErrorCode::kNoCandidate, "no bag point falls on the candidate lattice among " +
                                                          std::to_string(body->size()) + " points");
@@ -743,11 +760,12 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
           if (!visited[i]) evaluate(static_cast<std::size_t>(i));
         }
       }
-      timer.mark("refinement");
+      if (scale == 1.0f) timer.mark("refinement");
     }
     if (std::find(tier.begin(), tier.end(), 0) != tier.end() || !(config.max_approach_tilt > 0.0)) break;
   }
   result.turn_scale = turn_scale;
+  if (turn_scale < 1.0f) timer.mark("turn_fallback");
   std::vector<int> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), better);
