@@ -169,6 +169,9 @@ std::vector<std::vector<int>> euclideanClusters(const Cloud& cloud, double toler
     }
   }
   run_start.push_back(n);
+  // The points in cell order: the pair checks below read them contiguously.
+  std::vector<Eigen::Vector3f> sorted(n);
+  for (int k = 0; k < n; ++k) sorted[k] = cloud.points[order[k]].getVector3fMap();
   auto findRun = [&](const std::array<int, 3>& key) {
     const auto it = std::lower_bound(run_key.begin(), run_key.end(), key);
     return it != run_key.end() && *it == key ? static_cast<int>(it - run_key.begin()) : -1;
@@ -185,11 +188,15 @@ std::vector<std::vector<int>> euclideanClusters(const Cloud& cloud, double toler
           const int o = other == key ? static_cast<int>(r) : findRun(other);
           if (o < 0) continue;
           for (int a = run_start[r]; a < run_start[r + 1]; ++a) {
-            const Eigen::Vector3f pa = cloud.points[order[a]].getVector3fMap();
+            const Eigen::Vector3f pa = sorted[a];
+            int ra = -1;  // a's root, looked up at its first close pair; stays a root below
             for (int b = (o == static_cast<int>(r) ? a + 1 : run_start[o]); b < run_start[o + 1]; ++b) {
-              if ((cloud.points[order[b]].getVector3fMap() - pa).squaredNorm() > tol2) continue;
-              const int ra = findRoot(parent, order[a]), rb = findRoot(parent, order[b]);
-              if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+              if ((sorted[b] - pa).squaredNorm() > tol2) continue;
+              if (ra < 0) ra = findRoot(parent, order[a]);
+              const int rb = findRoot(parent, order[b]);
+              if (ra == rb) continue;
+              parent[std::max(ra, rb)] = std::min(ra, rb);
+              ra = std::min(ra, rb);
             }
           }
         }

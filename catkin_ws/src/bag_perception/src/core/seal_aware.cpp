@@ -26,6 +26,23 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 bool isFinite(const Point& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
+// atan2(y, x) mapped to [0, 2 pi), within 2e-6 rad (a minimax polynomial for atan on
+// [0, 1], Hastings 1955): every point under the cup needs its angle for the rim bins,
+// and std::atan2 took 7 % of a frame.
+float fullAngle(float y, float x) {
+  const float ax = std::abs(x), ay = std::abs(y);
+  const float big = std::max(ax, ay);
+  if (!(big > 0.0f)) return 0.0f;
+  const float t = std::min(ax, ay) / big, t2 = t * t;
+  float a = t * (0.99997726f +
+                 t2 * (-0.33262347f + t2 * (0.19354346f + t2 * (-0.11643287f + t2 * (0.05265332f - t2 * 0.01172120f)))));
+  const float pi = static_cast<float>(M_PI);
+  if (ay > ax) a = 0.5f * pi - a;
+  if (x < 0.0f) a = pi - a;
+  if (y < 0.0f) a = 2.0f * pi - a;
+  return a;
+}
+
 // 1D squared Euclidean distance transform (Felzenszwalb & Huttenlocher 2012) of f.
 // Every f must be finite (inside cells carry a value above any squared distance).
 void squaredDistance1d(const std::vector<float>& f, std::vector<float>& d, std::vector<int>& v,
@@ -323,6 +340,57 @@ bool insideBox(const BoxPrior& prior, const Eigen::Vector3f& p, float radius) {
          v + rv <= prior.box.ymax;
 }
 
+// Which limits a candidate broke (none = valid).
+struct Verdict {
+  bool edge = false, port = false, outside_box = false, sparse = false, coverage = false, deviation = false,
+       stretch = false, rise = false, holes = false, approach = false, slide = false;
+  bool any() const {
+    return edge || port || outside_box || sparse || coverage || deviation || stretch || rise || holes || approach ||
+           slide;
+  }
+};
+
+// The reasons text of a candidate: the numbers behind a valid one's score, else every
+// limit it broke.
+std::string describe(const SealAwareTerms& t, const Verdict& why, int neighbours, float footprint,
+                     const SealAwareConfig& config) {
+  std::ostringstream reasons;
+  if (!why.any()) {
+    reasons << "valid: outline " << mm(t.boundary_distance) << ", body " << mm(t.body_distance) << ", rim "
+            << pct(t.rim_coverage) << " covered, deviation " << mm(t.rim_max_deviation) << " (rms " << mm(t.rim_rms)
+            << "), stretch " << pct(t.perimeter_stretch) << ", rise " << mm(t.interior_rise) << ", holes "
+            << pct(t.hole_fraction) << ", approach " << deg(t.approach_angle) << " (support " << deg(t.support_angle)
+            << "), moment arm " << mm(t.moment_arm);
+    return reasons.str();
+  }
+  std::vector<std::string> list;
+  if (why.edge)
+    list.push_back("edge: footprint centre " + mm(t.boundary_distance) + " from the outline < " + mm(footprint));
+  if (why.port)
+    list.push_back("port_or_seam: " + mm(t.body_distance) + " from a low flange/port region < " + mm(footprint));
+  if (why.outside_box) list.push_back("outside_box: the footprint leaves the detector box");
+  if (why.sparse)
+    list.push_back("sparse: " + std::to_string(neighbours) + " points under the cup <= min_neighbours");
+  if (why.coverage)
+    list.push_back("rim_coverage " + pct(t.rim_coverage) + " < " + pct(static_cast<float>(config.min_rim_coverage)));
+  if (why.deviation)
+    list.push_back("rim_planarity: rim deviates " + mm(t.rim_max_deviation) + " (rms " + mm(t.rim_rms) +
+                   ") from its plane > " + mm(static_cast<float>(config.max_rim_deviation)));
+  if (why.stretch)
+    list.push_back("rim_stretch " + pct(t.perimeter_stretch) + " > " +
+                   pct(static_cast<float>(config.max_perimeter_stretch)));
+  if (why.rise) list.push_back("interior_bump " + mm(t.interior_rise) + " above the rim plane");
+  if (why.holes) list.push_back("holes: " + pct(t.hole_fraction) + " of the interior has no points");
+  if (why.approach)
+    list.push_back("approach_angle " + deg(t.approach_angle) + " > " + deg(static_cast<float>(config.max_approach_angle)));
+  if (why.slide)
+    list.push_back("push_slide: approach " + deg(t.support_angle) + " off the support normal > " +
+                   deg(static_cast<float>(config.max_support_angle)));
+  reasons << "rejected: ";
+  for (std::size_t k = 0; k < list.size(); ++k) reasons << (k ? "; " : "") << list[k];
+  return reasons.str();
+}
+
 }  // namespace
 
 std::string validate(const SealAwareConfig& c) {
@@ -425,15 +493,17 @@ RimProjection projectRim(const Cloud& cloud, const std::vector<int>& indices, co
     float x, y, h;
     int bin;
   };
-  std::vector<Sample> rim;
-  std::vector<Sample> interior;
+  // Reused across calls (hundreds per frame): no allocation per projection.
+  thread_local std::vector<Sample> rim, interior;
+  rim.clear();
+  interior.clear();
   const float two_pi = 2.0f * static_cast<float>(M_PI);
   for (int i : indices) {
     const Eigen::Vector3f d = cloud.points[i].getVector3fMap() - centre;
     const float x = d.dot(u), y = d.dot(v), h = d.dot(n);
     const float rho = std::sqrt(x * x + y * y);
-    float angle = std::atan2(y, x);
-    if (angle < 0) angle += two_pi;
+    if (rho > R + band) continue;  // beyond the rim: no angle needed
+    const float angle = fullAngle(y, x);
     if (std::abs(rho - R) <= band) {
       const int bin = std::min(bins - 1, static_cast<int>(angle / two_pi * bins));
       ++bin_count[bin];
@@ -581,6 +651,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   std::vector<SealAwareTerms> terms;
   std::vector<GraspCandidate> candidates;
   std::vector<int> tier;  // 0 valid, 1 rim projected but rejected, 2 rejected before projection
+  std::vector<Verdict> verdicts;  // why each was rejected; the reasons text only for the list
   std::vector<unsigned char> visited(body->size(), 0);
   std::vector<float> sq;
   float turn_scale = 1.0f;  // of max_approach_tilt, see the search below
@@ -616,19 +687,14 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
     t.body_distance = grid.body_distance[c];
     const Eigen::Vector3f arm = p - com;
     t.moment_arm = (arm - arm.dot(up) * up).norm();
-    std::vector<std::string> why;
     // Cheap geometric rejections first; their rim is not projected.
-    if (t.boundary_distance + 1e-4f < footprint) {
-      why.push_back("edge: footprint centre " + mm(t.boundary_distance) + " from the outline < " + mm(footprint));
-    } else if (t.body_distance + 1e-4f < footprint) {
-      why.push_back("port_or_seam: " + mm(t.body_distance) + " from a low flange/port region < " + mm(footprint));
-    }
-    if (box != nullptr && !insideBox(*box, p, static_cast<float>(config.cup_radius))) {
-      why.push_back("outside_box: the footprint leaves the detector box");
-    }
+    Verdict why;
+    why.edge = t.boundary_distance + 1e-4f < footprint;
+    why.port = !why.edge && t.body_distance + 1e-4f < footprint;
+    why.outside_box = box != nullptr && !insideBox(*box, p, static_cast<float>(config.cup_radius));
     int neighbours = 0;
     Eigen::Vector3f normal = grid.e3;
-    const bool projected = why.empty();
+    const bool projected = !why.any();
     if (projected) {
       const Footprint& under = footprintOf(i);
       neighbours = static_cast<int>(under.sphere.size());
@@ -662,25 +728,14 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
       normal = axis;
       t.approach_angle = std::acos(std::clamp(normal.dot(up), -1.0f, 1.0f));
       t.support_angle = std::acos(std::clamp(normal.dot(result.support_normal), -1.0f, 1.0f));
-      if (neighbours <= scoring.min_neighbours)
-        why.push_back("sparse: " + std::to_string(neighbours) + " points under the cup <= min_neighbours");
-      if (t.rim_coverage < config.min_rim_coverage)
-        why.push_back("rim_coverage " + pct(t.rim_coverage) + " < " + pct(static_cast<float>(config.min_rim_coverage)));
-      if (!(t.rim_max_deviation <= config.max_rim_deviation))
-        why.push_back("rim_planarity: rim deviates " + mm(t.rim_max_deviation) + " (rms " + mm(t.rim_rms) +
-                      ") from its plane > " + mm(static_cast<float>(config.max_rim_deviation)));
-      if (!(t.perimeter_stretch <= config.max_perimeter_stretch))
-        why.push_back("rim_stretch " + pct(t.perimeter_stretch) + " > " +
-                      pct(static_cast<float>(config.max_perimeter_stretch)));
-      if (t.interior_rise > config.max_interior_rise)
-        why.push_back("interior_bump " + mm(t.interior_rise) + " above the rim plane");
-      if (t.hole_fraction > config.max_hole_fraction)
-        why.push_back("holes: " + pct(t.hole_fraction) + " of the interior has no points");
-      if (t.approach_angle > config.max_approach_angle)
-        why.push_back("approach_angle " + deg(t.approach_angle) + " > " + deg(static_cast<float>(config.max_approach_angle)));
-      if (t.support_angle > config.max_support_angle)
-        why.push_back("push_slide: approach " + deg(t.support_angle) + " off the support normal > " +
-                      deg(static_cast<float>(config.max_support_angle)));
+      why.sparse = neighbours <= scoring.min_neighbours;
+      why.coverage = t.rim_coverage < config.min_rim_coverage;
+      why.deviation = !(t.rim_max_deviation <= config.max_rim_deviation);
+      why.stretch = !(t.perimeter_stretch <= config.max_perimeter_stretch);
+      why.rise = t.interior_rise > config.max_interior_rise;
+      why.holes = t.hole_fraction > config.max_hole_fraction;
+      why.approach = t.approach_angle > config.max_approach_angle;
+      why.slide = t.support_angle > config.max_support_angle;
       // Seal utilisation: the tightest of the three limits (1 = at the limit).
       const float use = std::max({t.rim_max_deviation / static_cast<float>(config.max_rim_deviation),
                                   t.interior_rise / static_cast<float>(config.max_interior_rise),
@@ -695,19 +750,8 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
     t.hold_cost = t.moment_arm / static_cast<float>(config.moment_arm_scale);
     t.total = static_cast<float>(config.weight_seal * t.seal_cost + config.weight_hold * t.hold_cost +
                                  config.weight_angle * t.angle_cost);
-    t.valid = why.empty();
-    std::ostringstream reasons;
-    if (t.valid) {
-      reasons << "valid: outline " << mm(t.boundary_distance) << ", body " << mm(t.body_distance) << ", rim "
-              << pct(t.rim_coverage) << " covered, deviation " << mm(t.rim_max_deviation) << " (rms " << mm(t.rim_rms)
-              << "), stretch " << pct(t.perimeter_stretch) << ", rise " << mm(t.interior_rise) << ", holes "
-              << pct(t.hole_fraction) << ", approach " << deg(t.approach_angle) << " (support " << deg(t.support_angle)
-              << "), moment arm " << mm(t.moment_arm);
-    } else {
-      reasons << "rejected: ";
-      for (std::size_t k = 0; k < why.size(); ++k) reasons << (k ? "; " : "") << why[k];
-    }
-    t.reasons = reasons.str();
+    t.valid = !why.any();
+    verdicts.push_back(why);
     GraspCandidate g;
     g.position = p;
     g.normal = normal;
@@ -734,6 +778,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
     candidates.clear();
     terms.clear();
     tier.clear();
+    verdicts.clear();
     std::fill(visited.begin(), visited.end(), 0);
     // Coarse: the lattice of every candidate_stride-th cell.
     for (std::size_t i = 0; i < body->size(); ++i) {
@@ -783,8 +828,10 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   spread.insert(spread.end(), skipped.begin(), skipped.end());
   const std::size_t count = std::min<std::size_t>(spread.size(), scoring.max_candidates);
   for (std::size_t r = 0; r < count; ++r) {
-    result.candidates.push_back(candidates[spread[r]]);
-    result.terms.push_back(terms[spread[r]]);
+    const int k = spread[r];
+    terms[k].reasons = describe(terms[k], verdicts[k], candidates[k].neighbours, footprint, config);
+    result.candidates.push_back(candidates[k]);
+    result.terms.push_back(terms[k]);
   }
   timer.mark("ranking");
   return result;

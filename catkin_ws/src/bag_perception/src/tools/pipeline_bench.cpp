@@ -2,7 +2,7 @@
 // capture's resolution and nearest-pixel resampled to 848x480 and 1280x720. Writes the
 // resampled clouds (so another implementation can be timed on the same points) and
 // prints one JSON array.
-//   pipeline_bench [--repeat N] [--out-dir DIR] CLOUD.pcd...
+//   pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] CLOUD.pcd...
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -86,16 +86,17 @@ nlohmann::json timeFusion(const bp::Cloud::Ptr& cloud, int frames, int repeat) {
 
 int main(int argc, char** argv) {
   int repeat = 15;
-  std::string out_dir;
+  std::string out_dir, only;  // only: time just this strategy (profiling), no fusion
   std::vector<std::string> paths;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--repeat" && i + 1 < argc) repeat = std::max(1, std::stoi(argv[++i]));
     else if (arg == "--out-dir" && i + 1 < argc) out_dir = argv[++i];
+    else if (arg == "--only" && i + 1 < argc) only = argv[++i];
     else paths.push_back(arg);
   }
   if (paths.empty()) {
-    std::cerr << "usage: pipeline_bench [--repeat N] [--out-dir DIR] CLOUD.pcd..." << std::endl;
+    std::cerr << "usage: pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] CLOUD.pcd..." << std::endl;
     return 2;
   }
   nlohmann::json report = nlohmann::json::array();
@@ -124,6 +125,7 @@ int main(int argc, char** argv) {
           {bp::Strategy::kSealAware, 0.25}, {bp::Strategy::kSealAware, 1.0}};
       for (const auto& run : runs) {
         const bp::Strategy s = run.first;
+        if (!only.empty() && bp::toString(s) != only) continue;
         nlohmann::json row;
         try {
           row = timeCloud(*cloud, s, repeat, run.second);
@@ -135,6 +137,7 @@ int main(int argc, char** argv) {
         row["pcd"] = written;
         report.push_back(row);
       }
+      if (!only.empty()) continue;
       nlohmann::json fusion = timeFusion(cloud, 5, repeat);
       fusion["cloud"] = stem;
       fusion["resolution"] = std::to_string(size.first) + "x" + std::to_string(size.second);
