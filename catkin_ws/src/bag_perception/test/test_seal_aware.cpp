@@ -422,3 +422,40 @@ TEST(SealAwareTurn, SmallerTurnWhenTheFullTurnBreaksASealLimit) {
   EXPECT_FLOAT_EQ(full.turn_scale, 1.0f);
   EXPECT_NEAR(full.terms.front().approach_angle, tilt - 2.0f * half, 0.02f);
 }
+
+TEST(SealAwareRanking, WithoutAValidCandidateTheClosestToTheSealLimitsComeFirstAndApart) {
+  // A trough across y whose radius of curvature grows along x (60 mm at x = -0.1 to
+  // 140 mm at x = +0.1): the rim deviation and interior rise fall with x. With limits
+  // no patch meets, the list starts with the flattest patch (largest x the footprint
+  // allows), not the one nearest the centre of mass, and is ranked by the seal term.
+  const auto cloud = heightField(-0.10f, 0.10f, -0.06f, 0.06f, 0.005f, [](float x, float y) {
+    const float radius = 0.06f + 0.4f * (x + 0.10f);
+    return 0.06f - y * y / (2.0f * radius);
+  });
+  bp::SealAwareConfig config;
+  config.max_rim_deviation = 1e-5;
+  config.max_interior_rise = 1e-5;
+  config.weight_hold = 50.0;  // a total that favours the centre of mass over the seal
+  const bp::SealAwareResult r = run(cloud, config, nullptr, 200);
+  std::vector<std::size_t> projected;
+  for (std::size_t k = 0; k < r.terms.size(); ++k) {
+    EXPECT_FALSE(r.terms[k].valid);
+    const std::string& why = r.terms[k].reasons;
+    if (why.rfind("rejected: edge", 0) != 0 && why.rfind("rejected: port_or_seam", 0) != 0) projected.push_back(k);
+  }
+  ASSERT_GT(projected.size(), 5u) << r.terms.front().reasons;
+  EXPECT_EQ(projected.front(), 0u);
+  EXPECT_GT(r.candidates.front().position.x(), 0.05f) << r.terms.front().reasons;
+  for (std::size_t k : projected) EXPECT_LE(r.terms.front().seal_cost, r.terms[k].seal_cost);
+  // The head of the list: apart from each other by min_separation, in seal-term order.
+  std::size_t apart = 1;
+  while (apart < projected.size() && projected[apart] == apart) {
+    bool far = true;
+    for (std::size_t j = 0; j < apart; ++j)
+      far = far && (r.candidates[j].position - r.candidates[apart].position).norm() >= 0.015f;
+    if (!far) break;
+    EXPECT_LE(r.terms[apart - 1].seal_cost, r.terms[apart].seal_cost);
+    ++apart;
+  }
+  EXPECT_GE(apart, 3u);
+}

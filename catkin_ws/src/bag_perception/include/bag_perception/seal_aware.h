@@ -19,7 +19,10 @@ struct SealAwareConfig {
   // Cup rim radius (m): the paper's 50 mm cup.
   double cup_radius = 0.025;
   // The footprint (cup_radius + edge_margin) must lie inside the outline and the body.
-  double edge_margin = 0.005;
+  // 0 by default: both distances already run to the centre of the outermost inside cell
+  // (half a cell short), and a rim that leaves the bag loses coverage and planarity. On
+  // bag_sim's small bag a 5 mm margin rejected patches that the oracle seals.
+  double edge_margin = 0.0;
   // Cell edge (m) of the outline grid in the bag's principal plane.
   double grid_resolution = 0.005;
   // Body = cells within body_drop (m) of the bag's top (95th height percentile along

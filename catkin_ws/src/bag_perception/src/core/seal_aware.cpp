@@ -13,7 +13,6 @@
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
-#include <pcl/search/kdtree.h>
 
 #include "bag_perception/preprocess.h"
 #include "bag_perception/stage_timer.h"
@@ -312,6 +311,62 @@ PlaneGrid buildGrid(const Cloud& cloud, const PlaneModel& table, const Eigen::Ve
   g.body_distance = toMetres(body);
   return g;
 }
+
+// Radius search over the points bucketed by the grid's cells: the ball of radius r lies
+// inside the cells within r of the query in the plane, so only those are scanned.
+// Replaces a k-d tree (its build and its searches were ~8 % of a frame).
+class CellNeighbours {
+ public:
+  CellNeighbours(const Cloud& cloud, const PlaneGrid& grid) : cloud_(cloud), grid_(grid) {
+    const int cells = grid.width * grid.height;
+    std::vector<int> cell_of(cloud.size(), -1);
+    start_.assign(cells + 1, 0);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      int c;
+      if (grid.cell(cloud.points[i].getVector3fMap(), &c)) {
+        cell_of[i] = c;
+        ++start_[c + 1];
+      } else {
+        complete_ = false;  // a capped grid: search every point instead
+      }
+    }
+    for (int c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+    points_.resize(start_[cells]);
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      if (cell_of[i] >= 0) points_[fill[cell_of[i]]++] = static_cast<int>(i);
+    }
+  }
+
+  void radiusSearch(const Eigen::Vector3f& q, float radius, std::vector<int>* out) const {
+    out->clear();
+    const float r2 = radius * radius;
+    if (!complete_) {
+      for (std::size_t i = 0; i < cloud_.size(); ++i) {
+        if ((cloud_.points[i].getVector3fMap() - q).squaredNorm() <= r2) out->push_back(static_cast<int>(i));
+      }
+      return;
+    }
+    const Eigen::Vector3f d = q - grid_.origin;
+    const float s = d.dot(grid_.e1) - grid_.s0, t = d.dot(grid_.e2) - grid_.t0;
+    const int x0 = std::max(0, static_cast<int>(std::floor((s - radius) / grid_.res)));
+    const int x1 = std::min(grid_.width - 1, static_cast<int>(std::floor((s + radius) / grid_.res)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((t - radius) / grid_.res)));
+    const int y1 = std::min(grid_.height - 1, static_cast<int>(std::floor((t + radius) / grid_.res)));
+    for (int y = y0; y <= y1; ++y) {
+      for (int k = start_[y * grid_.width + x0]; k < start_[y * grid_.width + x1 + 1]; ++k) {
+        const int i = points_[k];
+        if ((cloud_.points[i].getVector3fMap() - q).squaredNorm() <= r2) out->push_back(i);
+      }
+    }
+  }
+
+ private:
+  const Cloud& cloud_;
+  const PlaneGrid& grid_;
+  std::vector<int> start_, points_;  // points of cell c: points_[start_[c] .. start_[c + 1])
+  bool complete_ = true;
+};
 
 // Least-squares plane normal of the points (smallest covariance eigenvector), oriented
 // like `toward`; `toward` itself when there are too few points.
@@ -627,11 +682,10 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
       removeSupport(bag_cloud, normal_config.viewpoint, config, &result.support_removed, &support_normal);
   result.body_cloud.reset(new Cloud(*body));
   timer.mark("support_removal");
-  pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>(false));
-  tree->setInputCloud(body);
-  timer.mark("search_tree");
   const PlaneGrid grid = buildGrid(*body, table, normal_config.viewpoint, config);
   timer.mark("outline");
+  const CellNeighbours neighbours_of(*body, grid);
+  timer.mark("search_grid");
 
   const Eigen::Vector3f up = table.normal.normalized();
   // What the bag rests on: the removed support plane, else the bag's own principal plane
@@ -653,7 +707,6 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   std::vector<int> tier;  // 0 valid, 1 rim projected but rejected, 2 rejected before projection
   std::vector<Verdict> verdicts;  // why each was rejected; the reasons text only for the list
   std::vector<unsigned char> visited(body->size(), 0);
-  std::vector<float> sq;
   float turn_scale = 1.0f;  // of max_approach_tilt, see the search below
   // What does not depend on the turn, per point, kept across the search passes: the
   // points under the cup, their plane normal (the first cup axis) and the rim projected
@@ -668,7 +721,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   auto footprintOf = [&](std::size_t i) -> const Footprint& {
     Footprint& f = footprints[i];
     if (!f.ready) {
-      tree->radiusSearch(body->points[i], search, f.sphere, sq);
+      neighbours_of.radiusSearch(body->points[i].getVector3fMap(), search, &f.sphere);
       f.axis = neighbourhoodNormal(*body, f.sphere, grid.e3);
       f.rim = projectRim(*body, f.sphere, body->points[i].getVector3fMap(), f.axis, config);
       f.ready = true;
@@ -763,9 +816,12 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
     tier.push_back(t.valid ? 0 : (projected ? 1 : 2));
   };
   // Valid first, then those whose rim was projected, then the rest; by total within a
-  // tier (an invalid candidate closest to every limit first); ties by index.
+  // tier, except that a projected invalid one is ranked by its seal term first (closest
+  // to the seal limits); ties by index.
   auto better = [&](int a, int b) {
     if (tier[a] != tier[b]) return tier[a] < tier[b];
+    // Past a limit, what decides is whether the cup seals at all: the seal term first.
+    if (tier[a] == 1 && terms[a].seal_cost != terms[b].seal_cost) return terms[a].seal_cost < terms[b].seal_cost;
     if (terms[a].total != terms[b].total) return terms[a].total < terms[b].total;
     return a < b;
   };
@@ -800,7 +856,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
       std::vector<int> around;
       for (std::size_t r = 0; r < best; ++r) {
         if (tier[order[r]] == 2) break;
-        tree->radiusSearch(body->points[candidates[order[r]].index], reach, around, sq);
+        neighbours_of.radiusSearch(body->points[candidates[order[r]].index].getVector3fMap(), reach, &around);
         for (int i : around) {
           if (!visited[i]) evaluate(static_cast<std::size_t>(i));
         }
@@ -814,8 +870,8 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   std::vector<int> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), better);
-  // Spread the list: each next entry at least min_separation from those listed before
-  // it; the entries this skips follow in score order.
+  // Spread the list: each next projected entry (valid or not) at least min_separation
+  // from those listed before it; the entries this skips follow in score order.
   const float separation = static_cast<float>(config.min_separation);
   std::vector<int> spread, skipped;
   for (int k : order) {
@@ -823,7 +879,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
     const bool apart = std::all_of(spread.begin(), spread.end(), [&](int j) {
       return (candidates[j].position - p).norm() >= separation;
     });
-    (apart && terms[k].valid ? spread : skipped).push_back(k);
+    (apart && tier[k] < 2 ? spread : skipped).push_back(k);
   }
   spread.insert(spread.end(), skipped.begin(), skipped.end());
   const std::size_t count = std::min<std::size_t>(spread.size(), scoring.max_candidates);
