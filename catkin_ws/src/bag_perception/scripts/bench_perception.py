@@ -66,7 +66,9 @@ def main():
     lines = ["# Perception benchmark (one core, medians of %d runs)" % args.repeat, "",
              "Preprocessing + normals + scoring per frame, C++ core vs the same pipeline in Open3D/numpy.",
              "Clouds: the real 640x480 captures and bag_sim D435 frames (`sim_*`, 848x480, of the "
-             "experiment's scenes), and the same clouds nearest-pixel resampled.", "",
+             "experiment's scenes), and the same clouds nearest-pixel resampled. The C++ strategies "
+             "take turns within each repeat (the ratios between them are measured under the same "
+             "machine state).", "",
              "| cloud | resolution | strategy | C++ ms | Open3D ms | ratio | C++ stages (ms) |",
              "|---|---|---|---:|---:|---:|---|"]
     rows, extra, failed = [], [], []

@@ -1,7 +1,8 @@
 // pipeline_bench: per-stage median latency of the core pipeline on PCD captures, at the
 // capture's resolution and nearest-pixel resampled to 848x480 and 1280x720. Writes the
 // resampled clouds (so another implementation can be timed on the same points) and
-// prints one JSON array.
+// prints one JSON array. The strategies take turns within each repeat, so that the
+// ratios between them are measured under the same machine state.
 //   pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] CLOUD.pcd...
 #include <algorithm>
 #include <chrono>
@@ -38,31 +39,62 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
 }
 
-nlohmann::json timeCloud(const bp::Cloud& cloud, bp::Strategy strategy, int repeat, double keep_nearest) {
-  bp::PreprocessConfig pre_config;
-  pre_config.keep_nearest_fraction = keep_nearest;
-  bp::GraspConfig grasp_config;
-  grasp_config.strategy = strategy;
+// One strategy's timings over the repeats; error set when it threw.
+struct StrategyRun {
+  bp::Strategy strategy;
+  double keep_nearest;
   std::map<std::string, std::vector<double>> stages;
   std::vector<double> totals;
   nlohmann::json grasp;
+  std::string error;
+};
+
+// Preprocessing and grasp of one frame, its stage times added to run.
+void timeOnce(const bp::Cloud& cloud, StrategyRun* run) {
+  bp::PreprocessConfig pre_config;
+  pre_config.keep_nearest_fraction = run->keep_nearest;
+  bp::GraspConfig grasp_config;
+  grasp_config.strategy = run->strategy;
+  const bp::PreprocessResult pre = bp::preprocess(cloud, pre_config);
+  const bp::GraspResult g = bp::computeCloudGrasps(pre.bag_cloud, pre.table, grasp_config);
+  double total = 0.0;
+  for (const auto* t : {&pre.timings, &g.timings}) {
+    for (const auto& s : *t) {
+      run->stages[s.first].push_back(s.second);
+      total += s.second;
+    }
+  }
+  run->totals.push_back(total);
+  run->grasp = bp::toJson(g.candidates.front());
+}
+
+// Every strategy once per repeat, in turn: the strategies see the same machine state
+// (the ratios between them are what the goals compare), not one block each.
+void timeInterleaved(const bp::Cloud& cloud, int repeat, std::vector<StrategyRun>* runs) {
   for (int i = 0; i < repeat; ++i) {
-    const bp::PreprocessResult pre = bp::preprocess(cloud, pre_config);
-    const bp::GraspResult g = bp::computeCloudGrasps(pre.bag_cloud, pre.table, grasp_config);
-    double total = 0.0;
-    for (const auto* t : {&pre.timings, &g.timings}) {
-      for (const auto& s : *t) {
-        stages[s.first].push_back(s.second);
-        total += s.second;
+    for (auto& run : *runs) {
+      if (!run.error.empty()) continue;
+      try {
+        timeOnce(cloud, &run);
+      } catch (const bp::PerceptionError& e) {
+        run.error = e.what();
       }
     }
-    totals.push_back(total);
-    grasp = bp::toJson(g.candidates.front());
+  }
+}
+
+nlohmann::json toRow(const StrategyRun& run) {
+  nlohmann::json row = {{"strategy", bp::toString(run.strategy)}, {"keep_nearest_fraction", run.keep_nearest}};
+  if (!run.error.empty()) {
+    row["error"] = run.error;
+    return row;
   }
   nlohmann::json medians = nlohmann::json::object();
-  for (const auto& s : stages) medians[s.first] = median(s.second);
-  return {{"strategy", bp::toString(strategy)}, {"keep_nearest_fraction", keep_nearest}, {"stage_median_ms", medians},
-          {"total_median_ms", median(totals)}, {"grasp", grasp}};
+  for (const auto& s : run.stages) medians[s.first] = median(s.second);
+  row["stage_median_ms"] = medians;
+  row["total_median_ms"] = median(run.totals);
+  row["grasp"] = run.grasp;
+  return row;
 }
 
 // Depth fusion of `frames` copies of the cloud (per-pixel median), the per-frame cost the
@@ -120,18 +152,16 @@ int main(int argc, char** argv) {
       }
       // The paper's three with the paper's preprocessing; seal_aware with it and with every
       // above-table voxel kept (keep_nearest_fraction 1.0, its recommended input).
-      const std::vector<std::pair<bp::Strategy, double>> runs = {
+      const std::vector<std::pair<bp::Strategy, double>> plan = {
           {bp::Strategy::kNormalError, 0.25}, {bp::Strategy::kZError, 0.25}, {bp::Strategy::kAscc, 0.25},
           {bp::Strategy::kSealAware, 0.25}, {bp::Strategy::kSealAware, 1.0}};
+      std::vector<StrategyRun> runs;
+      for (const auto& p : plan) {
+        if (only.empty() || bp::toString(p.first) == only) runs.push_back({p.first, p.second, {}, {}, {}, {}});
+      }
+      timeInterleaved(*cloud, repeat, &runs);
       for (const auto& run : runs) {
-        const bp::Strategy s = run.first;
-        if (!only.empty() && bp::toString(s) != only) continue;
-        nlohmann::json row;
-        try {
-          row = timeCloud(*cloud, s, repeat, run.second);
-        } catch (const bp::PerceptionError& e) {
-          row = {{"strategy", bp::toString(s)}, {"keep_nearest_fraction", run.second}, {"error", e.what()}};
-        }
+        nlohmann::json row = toRow(run);
         row["cloud"] = stem;
         row["resolution"] = std::to_string(size.first) + "x" + std::to_string(size.second);
         row["pcd"] = written;
