@@ -459,3 +459,24 @@ TEST(SealAwareRanking, WithoutAValidCandidateTheClosestToTheSealLimitsComeFirstA
   }
   EXPECT_GE(apart, 3u);
 }
+
+TEST(SealAwareNeighbours, PointsUnderTheCupAreExactlyThoseWithinTheSearchRadius) {
+  // A dome on a 4 mm lattice (not the 5 mm grid): each projected candidate's neighbour
+  // count (from the grid-cell radius search) equals a brute-force count within
+  // cup_radius + rim_band + 5 mm.
+  const auto cloud = heightField(-0.09f, 0.09f, -0.06f, 0.06f, 0.004f, [](float x, float y) {
+    return 0.05f - (x * x + y * y) / (2.0f * 0.15f);
+  });
+  const bp::SealAwareConfig config;
+  const bp::SealAwareResult r = run(cloud, config, nullptr, 100000);
+  const float radius = static_cast<float>(config.cup_radius + config.rim_band + 0.005);
+  int checked = 0;
+  for (const auto& c : r.candidates) {
+    if (c.neighbours == 0) continue;  // rejected before projection
+    int inside = 0;
+    for (const auto& p : r.body_cloud->points) inside += (p.getVector3fMap() - c.position).squaredNorm() <= radius * radius;
+    EXPECT_EQ(c.neighbours, inside) << c.position.transpose();
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+}

@@ -13,7 +13,6 @@
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
-
 #include "bag_perception/preprocess.h"
 #include "bag_perception/stage_timer.h"
 
