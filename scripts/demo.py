@@ -77,7 +77,12 @@ def real_capture_demo():
     data = Path(os.environ.get("BAGPICK_REAL_DATA", REPO.parent / "shared" / "data" / "real"))
     captures = sorted(data.glob("*.pcd"))
     if not captures:
-        sys.exit(f"demo: no captures in {data} (set BAGPICK_REAL_DATA)")
+        # A user's clone has no ../shared beside it: the pick-and-place part above is the
+        # main job, the real captures are an extra that ships beside the project.
+        print(f"\ndemo: left out the real-capture step: no *.pcd in {data}. To run it, point "
+              f"BAGPICK_REAL_DATA at a folder of organized PCD captures (e.g. PCL's test data) and "
+              f"run `make demo` again.")
+        return
     report, lines = {}, ["# make demo: grasp poses on the real captures (camera frame)", ""]
     for capture in captures:
         print(f"\n{capture.name}")
