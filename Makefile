@@ -16,7 +16,7 @@ export PATH := $(VENV)/bin:/usr/bin:/bin:$(PATH)
 ENV := $(REPO)/scripts/ros_env.sh $(CATKIN_DEVEL)
 JOBS ?= 2
 
-.PHONY: setup deps build test test-build test-cpp test-py demo bench experiment train clean
+.PHONY: setup deps build test test-build test-cpp test-py demo bench experiment calibrate ensemble train clean
 
 setup: deps build
 
@@ -62,6 +62,16 @@ experiment: build
 	$(ENV) rosrun bag_experiment run_session experiment --repeat $(REPEAT) --seed $(SEED) \
 	  --out $(REPO)/results/experiment$(if $(QUICK),_quick) $(if $(QUICK),--quick)
 	$(if $(QUICK),,$(ENV) rosrun bag_experiment run_session multibag --count 50 --out $(REPO)/results/experiment/multibag)
+
+# System identification of bag_sim's free physics on dev seeds -> bag_sim/config/calibration.yaml
+# and results/reports/calibration/; perception is cached in results/offline/.
+calibrate: build
+	$(ENV) rosrun bag_experiment calibrate --repeat 2
+
+# Every method on the report scenes (REPEAT=5) under 8 physics draws from the declared ranges,
+# and both seal models' tables on the same scenes (offline: same perception core and oracle).
+ensemble: build
+	$(ENV) rosrun bag_experiment ensemble --repeat 5 --draws 8
 
 # Retrains the committed detector on bag_sim data (see bag_detector_py/model_data/TRAINING.md).
 DETECTOR_DATA ?= $(REPO)/results/bag_detector_data

@@ -14,4 +14,5 @@
   <exec_depend>bag_perception</exec_depend>
   <exec_depend>bag_detector_py</exec_depend>
   <exec_depend>ur5_suction_control</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
 </package>

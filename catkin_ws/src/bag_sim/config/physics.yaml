@@ -1,5 +1,8 @@
 # bag_sim: every physical and sensor parameter, SI units, with where its value comes from.
 # None of these values was chosen to make any grasp strategy reach a given success rate.
+# `range`: the physically defensible span of an uncertain value (the robustness ensemble draws
+# from it); `free: true`: system identification (make calibrate) may move it, inside its range,
+# on calibration seeds only; the fitted values live in calibration.yaml beside this file.
 
 bag:
   density_ice: {value: 917.0, unit: kg/m^3, source: "density of ice at 0 degC (CRC Handbook); frozen plasma is mostly water (DESIGN.md physical references)"}
@@ -26,30 +29,58 @@ d435:
   color_noise: {value: 0.012, unit: "1 (of full scale)", source: "assumed: ~3 grey levels of 8-bit sensor noise"}
 
 cup:
+  # The paper's gripper: a 50 mm retractable (bellows) rubber cup pushed 1 cm past the surface.
   radius: {value: 0.025, unit: m, source: "the paper: retractable rubber cup of 5 cm diameter"}
   rim_samples: {value: 32, unit: "1", source: "SuctionNet-1Billion uses 72 bins at r = 10 mm; 32 at 25 mm keeps ~5 mm between samples (the 5 mm voxel)"}
   interior_rings: {value: 3, unit: "1", source: "rings of samples inside the rim for holes and bumps"}
-  lip_compliance: {value: 0.0025, unit: m, source: "Dex-Net 3.0: seal needs every spring stretched < ~10 %; 10 % of a 25 mm cone/flexion spring = 2.5 mm of rim deviation from the fitted plane"}
-  perimeter_stretch_max: {value: 0.10, unit: "1", source: "Dex-Net 3.0 perimeter spring limit ~10 %"}
-  interior_clearance: {value: 0.005, unit: m, source: "SuctionNet-1Billion: no point inside the rim may rise > 5 mm"}
-  angle_tolerance_deg: {value: 25.0, unit: deg, source: "assumed: bellows/retractable cups conform to surfaces inclined by ~20-30 deg to their axis (manufacturers' catalogues); middle value"}
-  spring_rate: {value: 600.0, unit: N/m, source: "assumed: spring-loaded level compensator, ~6 N at the paper's 1 cm push (catalogue level compensators give a few N to ~15 N over their stroke)"}
-  steep_edge_deg: {value: 45.0, unit: deg, source: "geometry: rim points on a body wall steeper than 45 deg to the bag plane are 'at the edge' (the paper's edge failures)"}
+  lip_deflection_rest: {value: 0.0015, range: [0.001, 0.0025], unit: m, source: "a soft rubber lip alone (no bellows travel) follows ~1-2.5 mm of rim deviation: Dex-Net 3.0's 10 % spring stretch on a 25 mm cone is 2.5 mm, softer lips reach less without compression"}
+  lip_conformity_full: {value: 0.005, range: [0.003, 0.008], free: true, unit: m, source: "rim deviation from a plane that the lip follows once the bellows is compressed by bellows_stroke: trade literature (Schmalz/Piab bellows cups) describes bellows cups adapting to curved parts and compensating height differences of ~12 mm over the whole stroke; a third to two thirds of that across one rim is the physically defensible span"}
+  bellows_stroke: {value: 0.010, range: [0.008, 0.014], unit: m, source: "Hudoklin et al., continuous suction cup model configs for 27-35 mm bellows cups: max_deformation 10 mm; the paper pushes 1 cm past the surface"}
+  perimeter_stretch_max: {value: 0.10, range: [0.08, 0.15], unit: "1", source: "Dex-Net 3.0 perimeter spring limit ~10 % (a ratio, so independent of cup size)"}
+  interior_clearance: {value: 0.0125, range: [0.008, 0.015], unit: m, source: "SuctionNet-1Billion: no point inside a 10 mm rim may rise > 5 mm; scaled with the radius at the same rise-to-radius ratio (0.5) to the 25 mm rim: 12.5 mm, about the interior depth of a 50 mm bellows cup"}
+  angle_tolerance_deg: {value: 25.0, range: [15.0, 35.0], free: true, unit: deg, source: "bellows/retractable cups conform to surfaces inclined by ~20-30 deg to their axis (manufacturers' catalogues); the range spans flat to bellows cups"}
+  spring_rate: {value: 600.0, range: [300.0, 1500.0], unit: N/m, source: "spring-loaded level compensator, ~6 N at the paper's 1 cm push (catalogue level compensators give a few N to ~15 N over their stroke)"}
+  steep_edge_deg: {value: 45.0, unit: deg, source: "geometry: rim points on a body wall steeper than 45 deg to the bag plane are 'at the edge' (the paper's edge failures); labels a cause, decides nothing"}
+
+lip_model:
+  # The second, independent seal model: a continuous lip laid at geodesic distance r on the
+  # true mesh (after Hudoklin et al.'s continuous suction cup model; written from the paper's
+  # description, not its code). It shares only the cup's physical size and stroke above.
+  perimeter_points: {value: 48, unit: "1", source: "lip discretisation: ~3.3 mm of lip per point at r = 25 mm, finer than the 5 mm voxel"}
+  geodesic_step: {value: 0.0025, unit: m, source: "surface walk step: the true mesh's 2.5 mm resolution"}
+  max_bending_curvature: {value: 60.0, range: [30.0, 120.0], unit: 1/m, source: "a rubber lip of ~2 mm wall cannot follow out-of-plane bends tighter than a radius of ~10-30 mm (Hudoklin et al. check lip bending against a curvature limit); 60 1/m = 17 mm radius"}
+  max_lip_strain: {value: 0.10, range: [0.05, 0.15], unit: "1", source: "circumferential compression a rubber lip takes before it buckles into a leak fold (elastomer lips wrinkle at ~5-15 % hoop strain)"}
+  noise_cone: {value: 0.10, range: [0.05, 0.20], unit: rad, source: "Hudoklin et al. sample approach directions in a noise cone of 0.1-0.2 rad and score the fraction that seal"}
+  cone_samples: {value: 8, unit: "1", source: "approach directions sampled per grasp; the grasp seals if at least seal_fraction of them seal"}
+  seal_fraction: {value: 0.5, unit: "1", source: "majority of sampled approaches: the grasp is robust to the cone's spread"}
+
+flange:
+  # The welded seam: two PVC films (2 x 0.4 mm) welded into a strip that is free to bend.
+  sag: {value: 0.003, range: [0.001, 0.005], unit: m, source: "a few-mm-wide, 0.8 mm PVC strip cantilevered from the ice body bends under its own weight and the freezer's stacking by a few mm (blood-bag photographs; the paper's Fig. 1)"}
+  wave_amplitude: {value: 0.0015, range: [0.0005, 0.003], unit: m, source: "waviness of a welded seam strip along its length, order 1-3 mm (photographs of frozen plasma bags)"}
+  wrinkle_amplitude: {value: 0.0006, range: [0.0002, 0.0012], unit: m, source: "short-wavelength wrinkles of the film near the weld, under 1 mm"}
+
+execution:
+  # The oracle judges the executed pose, never the commanded one.
+  hand_eye_translation_sigma: {value: 0.0012, range: [0.0005, 0.0020], free: true, unit: m, source: "eye-to-hand calibration with a UR-class arm: residual errors of ~1-3 mm at the workspace (Tsai & Lenz 1989; Enebuse et al., IEEE Access 2021 review of hand-eye calibration); sigma per axis, fixed per scene (one calibration per set-up); 1.2 mm per axis ~ 2 mm RMS"}
+  hand_eye_rotation_sigma_deg: {value: 1.0, range: [0.3, 2.0], unit: deg, source: "same sources: rotation residuals 0.5-2 deg; applied to the cup axis per scene"}
+  robot_repeatability: {value: 0.0001, unit: m, source: "UR5 datasheet: pose repeatability +-0.1 mm (uniform per axis per trial)"}
+  approach_noise_deg: {value: 0.3, range: [0.1, 1.0], unit: deg, source: "per-trial tool-axis error of the executed move (joint resolution and controller tracking of a UR5, an order below the hand-eye error)"}
 
 vacuum:
   pump_max_vacuum: {value: 52000.0, unit: Pa, source: "the paper: venturi pump ~52 kPa"}
-  seal_detect_vacuum: {value: 20000.0, unit: Pa, source: "assumed: vacuum switch set point at ~40 % of the pump's vacuum, below which the controller reports no seal; a seal that passes the geometric checks reaches the pump vacuum (venturi at zero flow)"}
+  seal_detect_vacuum: {value: 20000.0, unit: Pa, source: "vacuum switch set point at ~40 % of the pump's vacuum, below which the controller reports no seal; a seal that passes the geometric checks reaches the pump vacuum (venturi at zero flow)"}
 
 hold:
   gravity: {value: 9.81, unit: m/s^2, source: "standard gravity"}
-  transport_acceleration: {value: 2.0, unit: m/s^2, source: "assumed: peak acceleration of a UR5 pick-and-place move at moderate speed"}
-  friction_cup_wet_ice_mean: {value: 0.10, unit: "1", source: "rubber on wet ice near 0 degC: 0.05-0.2 (tyre/ice friction literature; DESIGN.md: 0.1-0.3); low end because the paper's bags turn wet within seconds"}
+  transport_acceleration: {value: 2.0, range: [1.0, 4.0], unit: m/s^2, source: "peak acceleration of a UR5 pick-and-place move at moderate speed"}
+  friction_cup_wet_ice_mean: {value: 0.10, range: [0.05, 0.30], free: true, unit: "1", source: "rubber on wet ice near 0 degC: 0.05-0.2 (tyre/ice friction literature; DESIGN.md: 0.1-0.3)"}
   friction_cup_wet_ice_std: {value: 0.02, unit: "1", source: "spread in the style of Dex-Net 3.0's friction sampling (sigma/mean = 0.2)"}
-  friction_bag_support: {value: 0.20, unit: "1", source: "assumed: wet frozen PVC on wood/laminate; DESIGN.md 0.1-0.3 order"}
+  friction_bag_support: {value: 0.20, range: [0.10, 0.30], unit: "1", source: "wet frozen PVC on wood/laminate; DESIGN.md 0.1-0.3 order"}
   peel_model: {value: "ring_no_tension", unit: "-", source: "the rim ring carries (F_suction - F_pull)/(2 pi r) per length plus M cos(phi)/(pi r^2); it peels when the minimum goes negative: M_max = (F_suction - F_pull) * r / 2"}
 
 melt:
   heat_flux: {value: 300.0, unit: W/m^2, source: "natural convection h ~10 W/m^2K plus radiation ~5 W/m^2K over a ~20 K difference between room and a 0 degC wet surface"}
   latent_heat: {value: 334000.0, unit: J/kg, source: "latent heat of fusion of ice"}
   reference_layer: {value: 5.0e-4, unit: m, source: "assumed: a 0.5 mm melt layer lets the film slide on the ice core (soft, deformable surface, the paper's melting failures)"}
-  reference_hazard: {value: 0.02, unit: 1/s, source: "assumed: a fully loaded seal on a 0.5 mm melt layer breaks on average after 50 s; hazard scales with melt layer and with the seal's load utilisation"}
+  reference_hazard: {value: 0.02, range: [0.005, 0.05], free: true, unit: 1/s, source: "assumed: a fully loaded seal on a 0.5 mm melt layer breaks on average after 50 s; hazard scales with melt layer and with the seal's load utilisation"}

@@ -11,7 +11,7 @@ ORIENTATIONS_DEG = (0, 90, 180, 270)
 TILTS_DEG = (0, 10, 20, 30)
 SIZES = ("small", "big")
 PAPER_STRATEGIES = ("yolo_box", "normal_error", "z_error", "ascc")
-# Beyond the paper (issue 7): method -> (perception strategy, seal attempts per pick).
+# Beyond the paper: method -> (perception strategy, seal attempts per pick).
 BEYOND_METHODS = {"seal_aware": ("seal_aware", 1), "seal_aware+feedback": ("seal_aware", 3),
                   "seal_aware+fusion": ("seal_aware_fused", 1), "seal_aware+fusion+feedback": ("seal_aware_fused", 3)}
 PAPER_METHODS = {s: (s, 1) for s in PAPER_STRATEGIES}
@@ -35,6 +35,26 @@ class Trial:
 
     def as_dict(self):
         return asdict(self)
+
+
+# Disjoint seed ranges. dev: anything that tunes or fits (strategy parameters,
+# seal_aware_check, make calibrate); report: the figures we publish (make experiment, the
+# ensemble, multibag). A tool refuses a grid outside its purpose's range.
+SEED_RANGES = {"dev": (0, 5_000_000), "report": (5_000_000, 10_000_000)}
+
+
+def purpose_base(purpose, offset=0):
+    """First seed of `purpose`'s range, moved by `offset` (make experiment's SEED)."""
+    return SEED_RANGES[purpose][0] + int(offset)
+
+
+def check_purpose(trials, purpose):
+    """Raises ValueError unless every trial's scene seed lies in `purpose`'s range."""
+    lo, hi = SEED_RANGES[purpose]
+    bad = [t.seed for t in trials if not lo <= t.seed < hi]
+    if bad:
+        raise ValueError("%d scene seeds (e.g. %d) lie outside the %s seed range [%d, %d)" % (len(bad), bad[0], purpose, lo, hi))
+    return trials
 
 
 def trial_seed(base_seed, repeat, size_index, cell_index, k):
@@ -88,8 +108,8 @@ class MultiBagTrial:
         return f"multi{self.n_bags}_s{self.seed:06d}"
 
 
-def multibag_grid(count=50, base_seed=500000):
-    """`count` scenes, 2, 3 and 4 bags in turn, each from its own seed."""
+def multibag_grid(count=50, base_seed=SEED_RANGES["report"][0] + 4_500_000):
+    """`count` scenes, 2, 3 and 4 bags in turn, each from its own (report) seed."""
     return [MultiBagTrial(2 + k % 3, base_seed + k) for k in range(count)]
 
 

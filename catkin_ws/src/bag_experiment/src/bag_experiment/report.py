@@ -11,7 +11,7 @@ from .stats import rate_text, wilson_interval
 
 FIELDS = ["strategy", "size", "orientation_deg", "tilt_deg", "random", "seed", "repeat", "scene_id",
           "success", "cause", "oracle_cause", "detail", "x", "y", "z", "qx", "qy", "qz", "qw",
-          "perception_latency_ms", "cycle_time_s", "attempts"]
+          "perception_latency_ms", "cycle_time_s", "attempts", "lip_success", "lip_cause"]
 
 
 def oracle_cause(result):
@@ -37,7 +37,36 @@ def read_trials(path):
     for r in rows:
         r["success"] = r["success"] in ("True", "true", "1")
         r["random"] = r["random"] in ("True", "true", "1")
+        if "lip_success" in r:
+            r["lip_success"] = r["lip_success"] in ("True", "true", "1")
     return rows
+
+
+def as_model(rows, model):
+    """The rows with `success` (and the physical cause) of the given seal model."""
+    if model == "ring":
+        return rows
+    return [dict(r, success=r["lip_success"], oracle_cause=r.get("lip_cause", "")) for r in rows]
+
+
+def agreement_markdown(rows):
+    """How often the two seal models agree, per method, and the disagreements by cause."""
+    lines = ["| method | trials | agree (%) | ring only succeeds | lip only succeeds |", "|---|---:|---:|---:|---:|"]
+    for s in strategies_in(rows):
+        sub = [r for r in rows if r["strategy"] == s and "lip_success" in r]
+        if not sub:
+            continue
+        agree = sum(r["success"] == r["lip_success"] for r in sub)
+        ring_only = Counter(r["lip_cause"] or "?" for r in sub if r["success"] and not r["lip_success"])
+        lip_only = Counter(r.get("oracle_cause") or r["cause"] for r in sub if r["lip_success"] and not r["success"])
+        fmt = lambda c: ", ".join(f"{k} {v}" for k, v in c.most_common()) or "–"
+        lines.append(f"| {SHORT.get(s, s)} | {len(sub)} | {100.0 * agree / len(sub):.1f} | {sum(ring_only.values())}"
+                     f" ({fmt(ring_only)}) | {sum(lip_only.values())} ({fmt(lip_only)}) |")
+    total = [r for r in rows if "lip_success" in r]
+    if total:
+        lines.append(f"| all | {len(total)} | {100.0 * sum(r['success'] == r['lip_success'] for r in total) / len(total):.1f}"
+                     " | | |")
+    return "\n".join(lines)
 
 
 def column_of(row):
@@ -137,8 +166,13 @@ def write_reports(trials_csv, out_dir, title="Experiment"):
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     table = table2_markdown(rows)
-    (out / "table2.md").write_text(
-        f"# {title}: success rates (%) [95 % Wilson interval]\n\n{len(rows)} trials.\n\n{table}\n")
+    text = (f"# {title}: success rates (%) [95 % Wilson interval]\n\n{len(rows)} trials. Primary (ring) "
+            f"seal model; the independent continuous-lip model on the same executed poses below.\n\n{table}\n")
+    if rows and "lip_success" in rows[0]:
+        text += (f"\n## Independent seal model (continuous lip)\n\n{table2_markdown(as_model(rows, 'lip'))}\n"
+                 f"\n## Agreement of the two models\n\n{agreement_markdown(rows)}\n")
+        table += "\n\nlip model:\n" + table2_markdown(as_model(rows, "lip"))
+    (out / "table2.md").write_text(text)
     (out / "causes.md").write_text(
         f"# {title}: failure causes per strategy\n\nPhysical cause from bag_sim's oracle (the controller "
         f"itself reports no_seal / seal_lost); planning failures as the controller names them.\n\n"

@@ -13,7 +13,7 @@ from bag_msgs.msg import GraspCandidates, SceneTruth
 from bag_msgs.srv import CheckGrasp, CheckGraspRequest, Pick, PickRanked
 from geometry_msgs.msg import PointStamped, PoseStamped
 from sensor_msgs.msg import CameraInfo, Image, PointCloud2
-from std_msgs.msg import Empty
+from std_msgs.msg import Empty, String
 
 from bag_sim import ros_io
 from bag_sim.camera import d435, render
@@ -23,6 +23,48 @@ from .grid import multibag_spec, scene_spec
 from .report import oracle_cause
 
 TRUTH_TOPIC = "/scene_truth"
+VERDICT_TOPIC = "/bag_sim_oracle/verdicts"
+
+
+class VerdictLog:
+    """The oracle's verdicts of both seal models, in the order the controller asked."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.items = []
+        rospy.Subscriber(VERDICT_TOPIC, String, self._on_verdict, queue_size=50)
+
+    def _on_verdict(self, msg):
+        with self.lock:
+            self.items.append(json.loads(msg.data))
+
+    def clear(self):
+        with self.lock:
+            self.items = []
+
+    def wait(self, count, timeout=2.0):
+        end = time.time() + timeout
+        while time.time() < end:
+            with self.lock:
+                if len(self.items) >= count:
+                    break
+            time.sleep(0.01)
+        with self.lock:
+            return list(self.items)
+
+
+def independent_outcome(verdicts, result):
+    """(success, cause) of the pick under the independent (lip) model. The controller's
+    feedback followed the primary model; under the lip model the pick ends at the first
+    attempt that is not a seal-stage failure. Without a verdict (the pick failed before the
+    seal, e.g. unplannable) both models share the controller's outcome."""
+    from types import SimpleNamespace
+    from bag_sim.judge import feedback_outcome
+    lips = [SimpleNamespace(**v["lip"]) for v in verdicts]
+    if not lips:
+        return bool(result.success), result.cause
+    success, cause, _ = feedback_outcome(lips)
+    return success, cause
 
 
 class StrategyListener:
@@ -97,6 +139,7 @@ class TrialDriver:
         ranked = pick_service.rsplit("/", 1)[0] + "/pick_ranked"
         self.pick_ranked = rospy.ServiceProxy(ranked, PickRanked) if any(a > 1 for _, a in self.methods.values()) else None
         self.oracle = rospy.ServiceProxy(oracle_service, CheckGrasp)
+        self.verdict_log = VerdictLog()
 
     def wait_for_oracle_scene(self, scene_id, timeout=30.0):
         """The oracle rebuilds meshes from the truth message (seconds on its first one);
@@ -178,17 +221,22 @@ class TrialDriver:
             answer = answers.get(strategy)
             row = dict(row_base, strategy=method)
             if answer is None:
-                row.update(success=False, cause="no_grasp", oracle_cause="no_grasp",
+                row.update(success=False, cause="no_grasp", oracle_cause="no_grasp", lip_success=False,
+                           lip_cause="no_grasp",
                            detail="no grasp pose from perception in time", attempts=0)
                 rows.append(row)
                 continue
             pose, cands, latency = answer
+            self.verdict_log.clear()
             if attempts > 1 and cands is not None and cands.candidates:
                 grasps = [tool_pose_from_candidate(c, cands.header) for c in cands.candidates]
                 result = self.pick_ranked(grasps=grasps, max_seal_attempts=attempts).result
             else:
                 result = self.pick(grasp=pose, fallbacks=[]).result
             p, q = pose.pose.position, pose.pose.orientation
+            verdicts = self.verdict_log.wait(max(int(result.attempts), 0)) if result.attempts else []
+            lip_success, lip_cause = independent_outcome(verdicts, result)
+            row.update(lip_success=lip_success, lip_cause="" if lip_success else lip_cause)
             row.update(success=result.success, cause=result.cause, detail=result.detail,
                        oracle_cause=oracle_cause(result),
                        x=p.x, y=p.y, z=p.z, qx=q.x, qy=q.y, qz=q.z, qw=q.w,

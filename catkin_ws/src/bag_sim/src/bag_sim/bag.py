@@ -81,9 +81,29 @@ def _smooth_noise(rng, X, Y, n_waves, wavelength, amp):
     return amp * out / np.sqrt(max(n_waves, 1))
 
 
+def _flange_deformation(rng, X, Y, Lx, Ly, x_port, in_flange, flange, droop):
+    """Out-of-plane shape of the welded seam strip (m, bag-local z): it droops by `sag`
+    towards its free outer edge (quadratic, like a cantilevered strip), waves along its
+    length and wrinkles near the weld; zero where it meets the ice body, so the surface
+    stays continuous. The port end is held flat by the stiff port tubes welded into it."""
+    width = np.maximum(np.minimum.reduce([X + Lx / 2, Lx / 2 - X, Y + Ly / 2, Ly / 2 - Y]), 0.0)
+    # s: 0 at the body outline, 1 at the outer border, measured across the strip
+    edge_dist = np.where(in_flange, width, np.inf)
+    reach = np.max(np.where(in_flange, width, 0.0))
+    s = np.where(in_flange, 1.0 - np.clip(edge_dist / max(reach, 1e-6), 0, 1), 0.0)
+    theta = np.arctan2(Y / Ly, X / Lx)
+    k = rng.integers(5, 10)
+    wave = flange["wave_amplitude"] * np.sin(k * theta + rng.uniform(0, 2 * np.pi))
+    wrinkle = _smooth_noise(rng, X, Y, 6, 0.012, flange["wrinkle_amplitude"])
+    shape = droop * flange["sag"] * s ** 2 + (wave + wrinkle) * s
+    return np.where(in_flange & (X < x_port), shape, 0.0)
+
+
 def make_bag(size="big", colour="red", seed=0, resolution=0.0025, density_ice=917.0,
-             density_film=1380.0):
-    """Builds one frozen bag. Same (size, colour, seed, resolution) -> identical bytes."""
+             density_film=1380.0, flange=None, flange_droop=-1.0):
+    """Builds one frozen bag. Same (size, colour, seed, resolution, flange) -> identical bytes.
+    flange: {sag, wave_amplitude, wrinkle_amplitude} (physics.yaml `flange`; None = a flat
+    strip); flange_droop: -1 droops towards local -z (the bag lies label side up), +1 towards +z."""
     if size not in SIZES:
         raise ValueError("bag size must be one of %s, got %r" % (list(SIZES), size))
     if colour not in COLOURS:
@@ -139,6 +159,11 @@ def make_bag(size="big", colour="red", seed=0, resolution=0.0025, density_ice=91
     scale = (V_target - bump_int) / shape_int
     top = FILM_HALF + scale * top_shape + np.maximum(bumps, -scale * top_shape)
     bot = -FILM_HALF - scale * bot_shape
+    if flange is not None:
+        # own stream: the flange shape does not move any other draw of the bag
+        frng = np.random.default_rng([int(seed), 7013])
+        bend = _flange_deformation(frng, X, Y, Lx, Ly, x1, prof <= 0.0, flange, flange_droop)
+        top, bot = top + bend, bot + bend
     # mesh: top grid, bottom grid (reversed winding), side strip on the border
     N = nx * ny
     Vt = np.stack([X.ravel(), Y.ravel(), top.ravel()], 1)

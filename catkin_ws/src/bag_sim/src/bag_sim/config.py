@@ -1,6 +1,7 @@
 """Loading of the package's YAML configuration (physics.yaml, camera_extrinsics.yaml)."""
 import copy
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -12,29 +13,90 @@ CONFIG_DIR = Path(os.environ.get("BAG_SIM_CONFIG_DIR", Path(__file__).resolve().
 
 
 _PHYS_CACHE = {}
+CALIBRATION_FILE = "calibration.yaml"
 
 
-def load_physics(path=None):
-    """Returns {section: {name: value}} from physics.yaml (values only, units stripped).
+@dataclass(frozen=True)
+class Declared:
+    """A physics.yaml parameter's declared range; `free`: calibration may move it."""
+    section: str
+    name: str
+    value: float
+    low: float
+    high: float
+    free: bool
+
+    @property
+    def key(self):
+        return "%s.%s" % (self.section, self.name)
+
+
+def load_physics(path=None, calibrated=True):
+    """Returns {section: {name: value}} from physics.yaml (values only, units stripped),
+    with the fitted values of calibration.yaml (beside it) applied when `calibrated`.
     Parsed once per path; callers get a fresh copy."""
     path = Path(path) if path else CONFIG_DIR / "physics.yaml"
-    key = str(path.resolve())
+    key = (str(path.resolve()), bool(calibrated))
     if key not in _PHYS_CACHE:
-        _PHYS_CACHE[key] = _parse_physics(path)
+        values, declared = _parse_physics(path)
+        if calibrated:
+            values = with_values(values, load_calibration(path.parent / CALIBRATION_FILE), declared)
+        _PHYS_CACHE[key] = values
     return copy.deepcopy(_PHYS_CACHE[key])
+
+
+def declared_ranges(path=None):
+    """{"section.name": Declared} for every parameter with a declared range."""
+    return _parse_physics(Path(path) if path else CONFIG_DIR / "physics.yaml")[1]
+
+
+def with_values(physics, overrides, declared=None):
+    """A copy of `physics` with {"section.name": value} applied; each value must lie inside
+    the parameter's declared range (a parameter without one cannot be overridden)."""
+    declared = declared if declared is not None else declared_ranges()
+    out = copy.deepcopy(physics)
+    for key, value in overrides.items():
+        d = declared.get(key)
+        if d is None:
+            raise ValueError("physics parameter %s has no declared range; it cannot be overridden" % key)
+        if not (d.low <= float(value) <= d.high):
+            raise ValueError("physics parameter %s = %g lies outside its declared range [%g, %g]"
+                             % (key, value, d.low, d.high))
+        out[d.section][d.name] = float(value)
+    return out
+
+
+def load_calibration(path):
+    """{"section.name": value} fitted by make calibrate; {} when there is no file."""
+    path = Path(path)
+    if not path.exists():
+        return {}
+    with open(path) as f:
+        y = yaml.safe_load(f) or {}
+    fitted = y.get("fitted", {})
+    if not isinstance(fitted, dict):
+        raise ValueError("%s: `fitted` must map section.name to a value" % path)
+    return {k: float(v["value"] if isinstance(v, dict) else v) for k, v in fitted.items()}
 
 
 def _parse_physics(path):
     with open(path) as f:
         raw = yaml.safe_load(f)
-    out = {}
+    out, declared = {}, {}
     for sec, items in raw.items():
         out[sec] = {}
         for k, v in items.items():
             if not isinstance(v, dict) or "value" not in v or "unit" not in v or "source" not in v:
                 raise ValueError("%s: parameter %s.%s needs value, unit and source" % (path, sec, k))
             out[sec][k] = v["value"]
-    return out
+            if "range" in v:
+                lo, hi = (float(x) for x in v["range"])
+                if not lo <= float(v["value"]) <= hi:
+                    raise ValueError("%s: %s.%s = %s lies outside its range [%g, %g]" % (path, sec, k, v["value"], lo, hi))
+                declared["%s.%s" % (sec, k)] = Declared(sec, k, float(v["value"]), lo, hi, bool(v.get("free", False)))
+            elif v.get("free"):
+                raise ValueError("%s: free parameter %s.%s needs a range" % (path, sec, k))
+    return out, declared
 
 
 def load_extrinsics(path=None):

@@ -1,18 +1,23 @@
 """Seal-and-hold oracle: what a suction grasp does to the TRUE bag mesh.
 
-Sequence (every number from config/physics.yaml):
+This is the primary ("ring") model; bag_sim.lip_model is the second, independent one, and
+bag_sim.judge runs both on the executed pose. Sequence (every number from
+config/physics.yaml):
  1. Contact: the 50 mm rim (a ring of `rim_samples` points) and `interior_rings` rings
     inside it are projected along the approach axis onto the true scene mesh.
     Nothing of a bag under the cup, or the cup stopping short of the surface -> no_contact.
- 2. Where the rim lands: any sample on a port/tubing -> port; any rim sample off the
-    grasped bag (table, platform, another object, nothing) or a hole inside -> edge; any
-    rim sample on the welded flange -> seam.
- 3. Seal geometry (own model after Dex-Net 3.0's spring cup and SuctionNet's seal score):
-    rim deviation from its least-squares plane <= lip_compliance, perimeter segments
-    stretched < perimeter_stretch_max, no interior point rising above the rim plane by
-    more than interior_clearance, approach within angle_tolerance of the true normal and
-    of the rim plane. A failure with rim samples on the steep body wall -> edge, else
-    no_seal.
+ 2. Where the rim lands: any sample on a port/tubing -> port (a tube under the lip is a
+    leak channel); any rim sample off the grasped bag (table, platform, another object,
+    nothing) or a hole inside -> edge. The welded flange is surface like any other: a rim
+    partly on it is decided by the geometry below.
+ 3. Seal geometry after the overtravel (the paper's bellows cup, pushed 1 cm past the
+    surface): the bellows is compressed by the overtravel d and the lip then follows a rim
+    deviation from its least-squares plane of lip_deflection_rest + (lip_conformity_full
+    - lip_deflection_rest) * min(d / bellows_stroke, 1); perimeter segments stretched <
+    perimeter_stretch_max; no interior point rising above the rim plane by more than
+    interior_clearance (the cup's interior depth); approach within angle_tolerance of the
+    true normal and of the rim plane. A failure with rim samples on the steep body wall
+    -> edge, else with rim samples on the flange -> seam, else no_seal.
  4. Push (before the vacuum holds): the retractable cup's spring pushes with
     spring_rate * overtravel along the approach. The bag slides on its support
     (friction_bag_support, the platform's stop strip / stones hold the downhill
@@ -73,7 +78,7 @@ def check_grasp(scene, cup_center, approach, push_depth=0.01, transport_time=5.0
     cup_center: centre of the rim at the commanded contact pose; approach: unit vector
     from the cup into the surface; the cup is driven push_depth further along approach."""
     P = physics or load_physics()
-    cup, vac, hold, melt = P["cup"], P["vacuum"], P["hold"], P["melt"]
+    cup = P["cup"]
     rng = _rng(rng)
     c0 = np.asarray(cup_center, float).reshape(3)
     a = np.asarray(approach, float).reshape(3)
@@ -133,12 +138,9 @@ def check_grasp(scene, cup_center, approach, push_depth=0.01, transport_time=5.0
         return _fail("edge", "%d of %d rim samples lie off the bag (%s)%s" % (
             int(off.sum()), n_rim, ", ".join(sorted({PART_NAMES[int(x)] if x else "nothing" for x in pr[off]})) or "-",
             "; %d interior samples off the bag" % int(hole.sum()) if hole.any() else ""), bag=cand)
-    if (pr == PART_SEAM).any() or (part[inner] == PART_SEAM).any():
-        return _fail("seam", "%d of %d rim samples on the welded seam flange" % (int((pr == PART_SEAM).sum()), n_rim),
-                     bag=cand)
-    if not np.isin(part, SEALABLE_PARTS).all():
+    if not np.isin(part, SEALABLE_PARTS + (PART_SEAM,)).all():
         return _fail("no_seal", "cup samples on non-sealable parts", bag=cand)
-    # seal geometry
+    # seal geometry after the overtravel
     R_pts = pts[rim]
     cen = R_pts.mean(0)
     _, _, Vt = np.linalg.svd(R_pts - cen)
@@ -160,12 +162,16 @@ def check_grasp(scene, cup_center, approach, push_depth=0.01, transport_time=5.0
     up_bag = binst.T[:3, 2] * (1 if binst.facing == "up" else -1)
     slope = np.degrees(np.arccos(np.clip(np.abs(fn[rim] @ up_bag), 0, 1)))
     steep = int((slope > cup["steep_edge_deg"]).sum())
+    on_seam = int((pr == PART_SEAM).sum())
     tol = float(cup["angle_tolerance_deg"])
+    conformity = lip_conformity(cup, overtravel)
     nums = dict(rim_deviation=dev, perimeter_stretch=stretch, interior_rise=rise, angle_to_normal_deg=ang_normal,
-                angle_to_rim_plane_deg=ang_plane, overtravel=overtravel, steep_rim_samples=steep)
+                angle_to_rim_plane_deg=ang_plane, overtravel=overtravel, steep_rim_samples=steep,
+                seam_rim_samples=on_seam, lip_conformity=conformity)
     why = []
-    if dev > cup["lip_compliance"]:
-        why.append("rim deviates %.1f mm from a plane (lip compliance %.1f mm)" % (dev * 1e3, cup["lip_compliance"] * 1e3))
+    if dev > conformity:
+        why.append("rim deviates %.1f mm from a plane (the lip follows %.1f mm at %.1f mm of bellows compression)"
+                   % (dev * 1e3, conformity * 1e3, overtravel * 1e3))
     if stretch > cup["perimeter_stretch_max"]:
         why.append("perimeter stretched %.0f %% (limit %.0f %%)" % (stretch * 100, cup["perimeter_stretch_max"] * 100))
     if rise > cup["interior_clearance"]:
@@ -174,28 +180,43 @@ def check_grasp(scene, cup_center, approach, push_depth=0.01, transport_time=5.0
         why.append("approach %.1f deg off the true normal, %.1f deg off the rim plane (tolerance %.0f deg)" %
                    (ang_normal, ang_plane, tol))
     if why:
-        cause = "edge" if steep > 0 else "no_seal"
-        return _fail(cause, "; ".join(why) + ("; %d rim samples on the steep body edge" % steep if steep else ""),
-                     bag=cand, **nums)
-    # push: spring force of the retractable cup along the approach
-    g = float(hold["gravity"])
-    m = binst.mesh.mass
-    W = m * g
-    F_push = float(cup["spring_rate"]) * overtravel
-    p0 = cen
-    ok, why_push, pnums = _push_off(scene, binst, p0, a, F_push, W, P, tol - ang_normal)
-    nums.update(pnums)
-    nums["push_force"] = F_push
-    if not ok:
-        return _fail("push_off", why_push, bag=cand, **nums)
-    # hold
-    dP = float(vac["pump_max_vacuum"])
-    # sealed area: rim polygon in the rim plane
+        cause = "edge" if steep > 0 else ("seam" if on_seam > 0 else "no_seal")
+        where = ("; %d rim samples on the steep body edge" % steep if steep else "") + \
+                ("; %d rim samples on the seam flange" % on_seam if on_seam else "")
+        return _fail(cause, "; ".join(why) + where, bag=cand, **nums)
+    # rim polygon in the rim plane: the sealed area
     e1 = np.cross(pn, u)
     e1 /= np.linalg.norm(e1)
     e2 = np.cross(pn, e1)
     q = np.stack([(R_pts - cen) @ e1, (R_pts - cen) @ e2], 1)
     area = 0.5 * abs(np.dot(q[:, 0], np.roll(q[:, 1], -1)) - np.dot(q[:, 1], np.roll(q[:, 0], -1)))
+    return push_hold_transport(scene, cand, cen, a, overtravel, area, tol - ang_normal, transport_time, rng, P, nums)
+
+
+def lip_conformity(cup, compression):
+    """Rim deviation from a plane that the bellows cup's lip follows at `compression` (m)."""
+    rest, full = float(cup["lip_deflection_rest"]), float(cup["lip_conformity_full"])
+    return rest + (full - rest) * min(max(compression, 0.0) / float(cup["bellows_stroke"]), 1.0)
+
+
+def push_hold_transport(scene, bag_index, contact, a, overtravel, area, angle_margin_deg, transport_time, rng, P,
+                        nums):
+    """After a seal: the push, the hold under load and the transport (shared by both seal models)."""
+    cup, vac, hold, melt = P["cup"], P["vacuum"], P["hold"], P["melt"]
+    rng = _rng(rng)
+    binst = scene.bags[bag_index]
+    cand, r = bag_index, float(cup["radius"])
+    g = float(hold["gravity"])
+    m = binst.mesh.mass
+    W = m * g
+    F_push = float(cup["spring_rate"]) * overtravel
+    p0 = contact
+    ok, why_push, pnums = _push_off(scene, binst, p0, a, F_push, W, P, angle_margin_deg)
+    nums.update(pnums)
+    nums["push_force"] = F_push
+    if not ok:
+        return _fail("push_off", why_push, bag=cand, **nums)
+    dP = float(vac["pump_max_vacuum"])
     F_s = dP * area
     load = np.array([0, 0, -m * (g + float(hold["transport_acceleration"]))])
     c = binst.com_world

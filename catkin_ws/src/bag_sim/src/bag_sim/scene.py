@@ -8,7 +8,8 @@ Cell geometry (also in config/camera_extrinsics.yaml and the README):
     (local frame), raised by a metal bar under its +x end to the tilt angle, with a
     low stop strip along the hinged edge that keeps the frozen bag from sliding down.
     Orientation rotates board and bag together about the table normal (the paper).
-  * the bag lies on the board with its ports towards the raised (+x) end.
+  * the bag lies on the board with its ports towards the raised (+x) end or, 50/50 per
+    scene (the paper does not say which), towards the hinge.
 
 A scene is fully described by a JSON-serialisable `spec` dict; `build_scene(spec)` is
 deterministic, so the ground-truth topic only needs to carry the spec.
@@ -19,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import bag as bagmod
+from .config import load_physics
 
 # Board edge length as a fraction of the bag outline it carries (see build_scene).
 PLATFORM_FRACTION = 0.8
@@ -194,7 +196,7 @@ def random_spec(seed, size="big", tilt_deg=0.0, orientation_deg=0.0, colour="red
     rng = np.random.default_rng([int(seed), 31337])
     if random_tilt:
         support = "stones"
-    spec = dict(version=1, seed=int(seed), location=int(location), resolution=resolution,
+    spec = dict(version=2, seed=int(seed), location=int(location), resolution=resolution,
                 time_out_of_freezer_s=float(rng.uniform(30, 900) if time_out_s is None else time_out_s),
                 bags=[], distractors=[])
     placed = []
@@ -215,8 +217,10 @@ def random_spec(seed, size="big", tilt_deg=0.0, orientation_deg=0.0, colour="red
         b = dict(size=sz, colour=col, seed=int(rng.integers(1 << 30)), facing=facing,
                  support=support, x=float(x), y=float(y))
         if support == "platform":
+            # the paper does not say which end the ports faced: either, 50/50 (own stream)
+            ends = np.random.default_rng([int(seed), 4243, k])
             b.update(tilt_deg=float(tilt_deg), orientation_deg=float(orientation_deg),
-                     yaw_jitter_deg=float(rng.uniform(-4, 4)))
+                     yaw_jitter_deg=float(rng.uniform(-4, 4)), ports_at_raised_end=bool(ends.uniform() < 0.5))
         elif support == "stones":
             b.update(tilt_deg=float(rng.uniform(5, 30) if random_tilt else tilt_deg),
                      tilt_axis_deg=float(rng.uniform(0, 360)),
@@ -254,8 +258,12 @@ def build_scene(spec):
     objs = [_table_object(loc)]
     bags = []
     res = float(spec.get("resolution", 0.0025))
+    # version 1 specs (older rosbags) were built with a flat seam strip
+    flange = load_physics()["flange"] if int(spec.get("version", 1)) >= 2 else None
     for bi, b in enumerate(spec["bags"]):
-        bm = bagmod.make_bag(b["size"], b["colour"], b["seed"], resolution=res)
+        facing_up = b.get("facing", "up") != "down"
+        bm = bagmod.make_bag(b["size"], b["colour"], b["seed"], resolution=res, flange=flange,
+                             flange_droop=-1.0 if facing_up else 1.0)
         if b.get("facing", "up") == "down":
             bm = bagmod.flipped(bm)
         colour = COLOURS[b["colour"]]
@@ -282,8 +290,10 @@ def build_scene(spec):
                 objs.append(_box_object("platform", PART_PLATFORM, (0.02, Wp, hbar),
                                         T_ori @ make_T(None, [-Lp / 2 + 0.9 * Lp * np.cos(tilt), 0, hbar / 2]),
                                         (0.6, 0.6, 0.62), gloss=0.3))
+            # ports at the raised (+x) end or, turned half a turn, at the hinge end
+            port_turn = 0.0 if b.get("ports_at_raised_end", True) else np.pi
             T, contact = _place_on_plane(bm, T_top, (0.0, 0.0),
-                                         np.radians(b.get("yaw_jitter_deg", 0.0)))
+                                         np.radians(b.get("yaw_jitter_deg", 0.0)) + port_turn)
             n_sup = T_top[:3, 2].copy()
         elif support == "stones":
             T_ori = make_T(rot_z(ori), [b["x"], b["y"], 0.0])

@@ -1,0 +1,156 @@
+"""The experiment's perception and judgement without a ROS graph, for what needs many
+evaluations of the same scenes: calibration (system identification on dev seeds) and the
+robustness ensemble (physics draws on report seeds).
+
+Perception runs once per scene and is cached: bag_sim renders the D435 frames exactly as
+the trial driver does (frame seeds included), bag_perception's grasp_cli (the core the
+nodelets run) ranks candidates for every strategy, bag_detector_py's YOLO core gives the
+box for yolo_box. The oracle (bag_sim.judge) is then applied as often as needed, with the
+controller's seal feedback over the ranked list for methods with several attempts. What
+this path leaves out is the controller's planning (IK, collision), which `make experiment`
+exercises through the real nodes.
+"""
+import json
+import os
+import subprocess
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from bag_sim.camera import d435, render
+from bag_sim.io import write_pcd
+from bag_sim.judge import MODELS, SEAL_CAUSES, judge
+from bag_sim.scene import build_scene
+
+from .grid import BEYOND_METHODS, PAPER_METHODS, scene_spec
+from tqdm import tqdm
+from .session import FUSION_FRAMES
+
+CLI_ARGS = {
+    "yolo_box": ["--strategy", "yolo_box"],
+    "normal_error": ["--strategy", "normal_error"],
+    "z_error": ["--strategy", "z_error"],
+    "ascc": ["--strategy", "ascc"],
+    "seal_aware": ["--strategy", "seal_aware", "--set", "keep_nearest_fraction=1.0"],
+    "seal_aware_fused": ["--strategy", "seal_aware", "--set", "keep_nearest_fraction=1.0"],
+}
+MAX_ATTEMPTS = 3
+
+
+def default_grasp_cli():
+    devel = os.environ.get("CATKIN_DEVEL", str(Path(__file__).resolve().parents[4] / "devel"))
+    return str(Path(devel) / "lib" / "bag_perception" / "grasp_cli")
+
+
+def default_detector():
+    from bag_detector_py.yolo import YOLO
+    model_data = Path(__file__).resolve().parents[3] / "bag_detector_py" / "model_data"
+    return YOLO(str(model_data / "bag_yolo.pt"), num_threads=1)
+
+
+def _grasp_cli(cli, args, paths):
+    proc = subprocess.run([cli, *args, "--candidates", *paths], capture_output=True, text=True)
+    try:
+        out = json.loads(proc.stdout)
+    except ValueError:
+        return {"error": "grasp_cli exit %d: %s" % (proc.returncode, proc.stderr.strip()[:160])}
+    if "error" in out:
+        return {"error": out["error"]}
+    return {"candidates": [[c["position"], c["normal"]] for c in out.get("candidates", [])[:MAX_ATTEMPTS]]}
+
+
+def perceive_trial(trial, strategies, cli, detector, cam, workdir):
+    """{strategy: {"candidates": [[position, normal] (camera frame), ...]} or {"error": ...}}."""
+    scene = build_scene(scene_spec(trial))
+    frames = [render(scene, cam, seed=trial.seed)]
+    if "seal_aware_fused" in strategies:
+        frames += [render(scene, cam, seed=trial.seed * 1000 + i) for i in range(1, FUSION_FRAMES)]
+    paths = []
+    for i, f in enumerate(frames):
+        paths.append(os.path.join(workdir, "f%d.pcd" % i))
+        write_pcd(paths[-1], f.points, f.rgb)
+    out = {}
+    for s in strategies:
+        args = list(CLI_ARGS[s])
+        if s == "yolo_box":
+            boxes = detector.detect_image(frames[0].rgb)
+            if not boxes:
+                out[s] = {"error": "no_box"}
+                continue
+            b = boxes[0]
+            args += ["--box", "%d,%d,%d,%d" % (b["xmin"], b["ymin"], b["xmax"], b["ymax"])]
+        out[s] = _grasp_cli(cli, args, paths if s == "seal_aware_fused" else paths[:1])
+    return out
+
+
+def build_cache(trials, path, strategies=None, cli=None, detector=None):
+    """Perceives every trial not yet in the JSONL cache `path`; returns all cached rows."""
+    strategies = strategies or list(CLI_ARGS)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    rows = {r["scene_id"]: r for r in read_cache(path)}
+    todo = [t for t in trials if t.scene_id not in rows]
+    if todo:
+        cli = cli or default_grasp_cli()
+        detector = detector or default_detector()
+        cam = d435(848, 480)
+        with tempfile.TemporaryDirectory(prefix="offline_") as tmp, open(path, "a") as f:
+            for trial in tqdm(todo, desc="perception", unit="scene", mininterval=10.0):
+                row = dict(trial.as_dict(), scene_id=trial.scene_id,
+                           perception=perceive_trial(trial, strategies, cli, detector, cam, tmp))
+                f.write(json.dumps(row) + "\n")
+                f.flush()
+                rows[trial.scene_id] = row
+    wanted = {t.scene_id for t in trials}
+    return [r for sid, r in rows.items() if sid in wanted]
+
+
+def read_cache(path):
+    path = Path(path)
+    if not path.exists():
+        return []
+    with open(path) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def _to_base(cam, candidate):
+    R, t = cam.T_base_opt[:3, :3], cam.T_base_opt[:3, 3]
+    return R @ np.asarray(candidate[0]) + t, -(R @ np.asarray(candidate[1]))
+
+
+def judge_row(row, physics, methods=None, models=MODELS, cam=None, scene=None):
+    """Outcome of every method on one cached scene under `physics`: {method: {model: (success,
+    cause, attempts)}}. Each model runs the controller's seal feedback on its own verdicts."""
+    methods = methods or dict(PAPER_METHODS, **BEYOND_METHODS)
+    cam = cam or d435(848, 480)
+    scene = scene or build_scene(scene_spec_of(row))
+    out = {}
+    for method, (strategy, attempts) in methods.items():
+        perception = row["perception"].get(strategy, {"error": "not perceived"})
+        if "error" in perception or not perception.get("candidates"):
+            out[method] = {m: (False, "no_grasp", 0) for m in models}
+            continue
+        candidates = perception["candidates"][:attempts]
+        verdicts = {}
+
+        def verdict(k):
+            if k not in verdicts:
+                c, a = _to_base(cam, candidates[k])
+                verdicts[k] = judge(scene, c, a, seed=(row["seed"], k), physics=physics, models=models)
+            return verdicts[k]
+
+        out[method] = {}
+        for m in models:
+            for k in range(len(candidates)):
+                r = getattr(verdict(k), m)
+                if r.cause not in SEAL_CAUSES or k == len(candidates) - 1:
+                    out[method][m] = (bool(r.success), r.cause, k + 1)
+                    break
+    return out
+
+
+def scene_spec_of(row):
+    from .grid import Trial
+    return scene_spec(Trial(row["size"], row["orientation_deg"], row["tilt_deg"], row["random"], row["seed"],
+                            row.get("repeat", 0)))

@@ -1,0 +1,63 @@
+"""One trial's verdict: the executed pose judged by both seal models.
+
+`judge` is what the oracle node serves and what the offline tools call. The commanded pose
+becomes the executed pose (bag_sim.execution); the ring model (bag_sim.oracle) and the
+continuous-lip model (bag_sim.lip_model) each decide the seal on it, and the shared push /
+hold / transport physics follows, with the same random draws for both, so a disagreement
+is a disagreement about the contact only.
+"""
+import zlib
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import load_physics
+from .execution import executed_pose
+from .lip_model import check_seal_lip
+from .oracle import GraspResult, check_grasp
+
+MODELS = ("ring", "lip")
+# Causes at the seal stage: no vacuum builds, so a controller with seal feedback tries its
+# next candidate; every other failure happens with the bag already held.
+SEAL_CAUSES = frozenset({"edge", "seam", "port", "no_seal", "push_off", "no_contact"})
+
+
+def feedback_outcome(results):
+    """(success, cause, attempts) of a pick over the ranked list under one model: the first
+    result that is not a seal-stage failure ends it, else the last one tried."""
+    for k, r in enumerate(results):
+        if r.cause not in SEAL_CAUSES or k == len(results) - 1:
+            return bool(r.success), r.cause, k + 1
+    raise ValueError("no results")
+
+
+@dataclass
+class Verdict:
+    ring: GraspResult           # primary model: decides the simulated vacuum (None if not run)
+    lip: GraspResult            # independent model: recorded beside it (None if not run)
+    executed_center: np.ndarray
+    executed_approach: np.ndarray
+
+
+def trial_key(scene_id, cup_center, approach, push_depth, transport_time):
+    """A stable integer per request, so that the same request gets the same draws."""
+    text = "%s|%.4f %.4f %.4f|%.4f %.4f %.4f|%.4f|%.3f" % (scene_id, *cup_center, *approach, push_depth, transport_time)
+    return zlib.crc32(text.encode())
+
+
+def judge(scene, cup_center, approach, push_depth=0.01, transport_time=5.0, seed=(0,), physics=None, models=MODELS):
+    """Verdict of both models on the pose the robot executes for the commanded one.
+    seed: sequence of ints for this trial's draws (e.g. (base_seed, trial_key(...)));
+    models: the subset to run (the other is None), e.g. ("ring",) while calibrating."""
+    P = physics or load_physics()
+    c = np.asarray(cup_center, float).reshape(3)
+    a = np.asarray(approach, float).reshape(3)
+    if not np.isfinite(c).all() or not np.isfinite(a).all() or np.linalg.norm(a) < 1e-9:
+        raise ValueError("cup_center and approach must be finite and approach non-zero")
+    seed = [int(s) for s in np.atleast_1d(seed)]
+    exec_c, exec_a = executed_pose(c, a, scene.spec.get("seed", 0), np.random.default_rng(seed + [3]), P)
+    ring = None if "ring" not in models else check_grasp(scene, exec_c, exec_a, push_depth, transport_time, rng=np.random.default_rng(seed + [1]),
+                       physics=P)
+    lip = None if "lip" not in models else check_seal_lip(scene, exec_c, exec_a, push_depth, transport_time, np.random.default_rng(seed + [2]),
+                         np.random.default_rng(seed + [1]), P)
+    return Verdict(ring=ring, lip=lip, executed_center=exec_c, executed_approach=exec_a)

@@ -1,0 +1,157 @@
+"""The calibrated world: declared ranges, the bellows cup, the compliant flange, ports at
+either end, execution error, and the second seal model agreeing with the first on clear cases."""
+import inspect
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from bag_sim import lip_model
+from bag_sim.config import declared_ranges, load_calibration, load_physics, with_values, _parse_physics
+from bag_sim.execution import executed_pose
+from bag_sim.geometry import axis_angle_R
+from bag_sim.judge import feedback_outcome, judge
+from bag_sim.oracle import GraspResult, bag_surface_point, body_center_local, lip_conformity
+from bag_sim.scene import build_scene, make_scene, random_spec
+
+SRC = Path(__file__).resolve().parents[2] / "src" / "bag_sim"
+
+
+@pytest.fixture(scope="module")
+def big0():
+    return make_scene(1, size="big", tilt_deg=0, orientation_deg=0)
+
+
+def centre_grasp(scene):
+    xc, yc = body_center_local(scene.bags[0].mesh)
+    p, n = bag_surface_point(scene, 0, (xc, yc))
+    return p, -n
+
+
+def test_every_declared_value_lies_in_its_range_and_free_ones_have_ranges():
+    declared = declared_ranges()
+    assert {k for k, d in declared.items() if d.free} == {
+        "cup.lip_conformity_full", "cup.angle_tolerance_deg", "execution.hand_eye_translation_sigma",
+        "hold.friction_cup_wet_ice_mean", "melt.reference_hazard"}
+    for d in declared.values():
+        assert d.low < d.high and d.low <= d.value <= d.high
+
+
+def test_a_value_outside_its_range_is_refused(tmp_path):
+    bad = tmp_path / "physics.yaml"
+    bad.write_text(yaml.safe_dump({"cup": {"radius": {"value": 0.04, "range": [0.02, 0.03], "unit": "m", "source": "x"}}}))
+    with pytest.raises(ValueError, match="outside its range"):
+        _parse_physics(bad)
+    free_without_range = tmp_path / "free.yaml"
+    free_without_range.write_text(yaml.safe_dump({"cup": {"radius": {"value": 0.025, "free": True, "unit": "m",
+                                                                      "source": "x"}}}))
+    with pytest.raises(ValueError, match="needs a range"):
+        _parse_physics(free_without_range)
+
+
+def test_overrides_stay_inside_declared_ranges():
+    P = load_physics(calibrated=False)
+    assert with_values(P, {"cup.angle_tolerance_deg": 30.0})["cup"]["angle_tolerance_deg"] == 30.0
+    with pytest.raises(ValueError, match="outside its declared range"):
+        with_values(P, {"cup.angle_tolerance_deg": 50.0})
+    with pytest.raises(ValueError, match="no declared range"):
+        with_values(P, {"cup.radius": 0.03})
+
+
+def test_calibration_file_values_are_applied(tmp_path):
+    path = tmp_path / "calibration.yaml"
+    path.write_text(yaml.safe_dump({"fitted": {"cup.angle_tolerance_deg": {"value": 20.0, "range": [15, 35]}}}))
+    assert load_calibration(path) == {"cup.angle_tolerance_deg": 20.0}
+    assert load_calibration(tmp_path / "absent.yaml") == {}
+
+
+def test_bellows_lip_conforms_more_as_it_is_compressed():
+    cup = load_physics()["cup"]
+    assert lip_conformity(cup, 0.0) == pytest.approx(cup["lip_deflection_rest"])
+    assert lip_conformity(cup, cup["bellows_stroke"]) == pytest.approx(cup["lip_conformity_full"])
+    assert lip_conformity(cup, 2 * cup["bellows_stroke"]) == pytest.approx(cup["lip_conformity_full"])
+    assert lip_conformity(cup, 0.004) < lip_conformity(cup, 0.008)
+
+
+def test_interior_clearance_is_scaled_to_the_25_mm_rim():
+    cup = load_physics()["cup"]
+    assert cup["interior_clearance"] == pytest.approx(0.005 * cup["radius"] / 0.010)
+
+
+def test_flange_is_not_a_flat_plate():
+    scene = make_scene(4, size="big", tilt_deg=0)
+    bm = scene.bags[0].mesh
+    nx, ny = bm.extra["nx"], bm.extra["ny"]
+    top = bm.V[:nx * ny]
+    flange = top[np.abs(top[:, 2]) < 0.006]
+    assert np.ptp(flange[:, 2]) > 0.002          # droops, waves and wrinkles by a few mm
+    assert flange[:, 2].min() > -0.008            # ... not more than a few
+
+
+def test_ports_face_either_end_about_half_the_time():
+    ends = [random_spec(s, tilt_deg=20)["bags"][0]["ports_at_raised_end"] for s in range(60)]
+    assert 0.3 < np.mean(ends) < 0.7
+    raised = next(s for s in range(60) if random_spec(s, tilt_deg=20)["bags"][0]["ports_at_raised_end"])
+    hinge = next(s for s in range(60) if not random_spec(s, tilt_deg=20)["bags"][0]["ports_at_raised_end"])
+    # orientation 0: the raised end is towards base_link +x
+    tips = [build_scene(random_spec(s, tilt_deg=20)).bags[0] for s in (raised, hinge)]
+    x_ports = [(b.T[:3, :3] @ b.mesh.port_tips.mean(0))[0] for b in tips]
+    assert x_ports[0] > 0.05 and x_ports[1] < -0.05
+
+
+def test_execution_error_has_the_declared_size_and_is_shared_per_scene():
+    P = load_physics()
+    E = P["execution"]
+    c, a = np.array([0.5, 0.0, 0.05]), np.array([0.0, 0.0, -1.0])
+    errs = np.array([executed_pose(c, a, seed, np.random.default_rng(seed), P)[0] - c for seed in range(400)])
+    assert np.std(errs, axis=0) == pytest.approx([E["hand_eye_translation_sigma"]] * 3, rel=0.15)
+    same_scene = [executed_pose(c, a, 7, np.random.default_rng(k), P)[0] for k in range(5)]
+    assert np.ptp(np.array(same_scene), axis=0).max() <= 2 * E["robot_repeatability"] + 1e-12
+    tilts = [np.degrees(np.arccos(-executed_pose(c, a, s, np.random.default_rng(s), P)[1][2])) for s in range(400)]
+    assert 0.5 < np.median(tilts) < 1.5
+
+
+def test_both_models_seal_a_central_patch_and_refuse_a_40_deg_approach(big0):
+    p, a = centre_grasp(big0)
+    v = judge(big0, p, a, seed=(0, 1))
+    assert v.ring.success and v.lip.success
+    a40 = axis_angle_R(np.cross(a, [0, 1.0, 0]), np.radians(40)) @ a
+    v = judge(big0, p, a40, seed=(0, 1))
+    assert not v.ring.sealed and not v.lip.sealed
+    assert v.ring.cause == "no_seal" and v.lip.cause == "no_seal"
+
+
+def test_both_models_fail_a_rim_over_the_outline_as_edge(big0):
+    bm = big0.bags[0].mesh
+    xc, _ = body_center_local(bm)
+    p, n = bag_surface_point(big0, 0, (xc, bm.body_box[3] - 0.005))
+    v = judge(big0, p, -n, seed=(0, 1))
+    assert (v.ring.cause, v.lip.cause) == ("edge", "edge")
+
+
+def test_the_lip_model_shares_no_contact_code_with_the_ring_model():
+    source = inspect.getsource(lip_model)
+    assert "check_grasp" not in source and "rim_samples" not in source and "interior_rings" not in source
+
+
+def test_judging_is_repeatable(big0):
+    p, a = centre_grasp(big0)
+    v1, v2 = judge(big0, p, a, seed=(3, 9)), judge(big0, p, a, seed=(3, 9))
+    assert v1.ring.detail == v2.ring.detail and v1.lip.detail == v2.lip.detail
+    assert np.allclose(v1.executed_center, v2.executed_center)
+
+
+def test_feedback_ends_at_the_first_attempt_that_builds_vacuum():
+    r = lambda ok, cause: GraspResult(sealed=ok, vacuum_pressure=0.0, success=ok, cause=cause, detail="",
+                                      seal_lost_after=-1.0)
+    assert feedback_outcome([r(False, "edge"), r(True, ""), r(False, "edge")]) == (True, "", 2)
+    assert feedback_outcome([r(False, "edge"), r(False, "slip")]) == (False, "slip", 2)
+    assert feedback_outcome([r(False, "no_seal")]) == (False, "no_seal", 1)
+
+
+def test_no_success_rate_target_in_the_physics_code():
+    paper_numbers = re.compile(r"\b(85\.2|80\.1|91\.7|83\.3|66\.7|58\.3)\b|TABLE2|success_target")
+    for path in SRC.glob("*.py"):
+        assert not paper_numbers.search(path.read_text()), path.name
