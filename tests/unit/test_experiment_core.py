@@ -78,3 +78,44 @@ def test_multibag_grid_mixes_two_to_four_bags():
     assert {t.n_bags for t in scenes} == {2, 3, 4}
     assert sum(t.n_bags for t in scenes) == 17 * 2 + 17 * 3 + 16 * 4
     assert len({t.seed for t in scenes}) == 50
+
+
+def test_dev_and_report_seed_ranges_are_disjoint_and_enforced():
+    from bag_experiment.grid import SEED_RANGES, check_purpose, multibag_grid, purpose_base
+    (dlo, dhi), (rlo, rhi) = SEED_RANGES["dev"], SEED_RANGES["report"]
+    assert dhi <= rlo or rhi <= dlo
+    report = paper_grid(purpose_base("report"), repeats=5)
+    assert check_purpose(report, "report") == report
+    with pytest.raises(ValueError, match="outside the dev seed range"):
+        check_purpose(report, "dev")
+    with pytest.raises(ValueError, match="outside the report seed range"):
+        check_purpose(paper_grid(purpose_base("dev", 1_000_000), repeats=2), "report")
+    assert all(rlo <= t.seed < rhi for t in multibag_grid(50))
+
+
+def test_calibration_likelihood_and_held_out_cells():
+    import math
+    from bag_experiment.calibration import cell_error_points, is_held_out, log_likelihood, paper_count
+    assert paper_count("yolo_box", ("0", "small")) == (9, 12)     # 75.0 % of 12
+    assert paper_count("ascc", ("random", "big")) == (7, 10)      # 70.0 % of 10
+    assert is_held_out("normal_error", ("0", "small")) and is_held_out("ascc", ("random", "small"))
+    assert not is_held_out("z_error", ("20", "big"))
+    # one fit cell: ours 11/12 -> p = 11.5/13; the paper's 9 of 12
+    p = 11.5 / 13
+    expected = math.log(math.comb(12, 9)) + 9 * math.log(p) + 3 * math.log(1 - p)
+    cells = {("yolo_box", ("0", "small")): [11, 12], ("normal_error", ("0", "small")): [0, 12]}
+    assert log_likelihood(cells, held_out=False) == pytest.approx(expected)
+    assert cell_error_points(cells, held_out=True) == pytest.approx(83.3)
+    # a closer rate scores higher
+    assert log_likelihood({("yolo_box", ("0", "small")): [9, 12]}, False) > expected
+
+
+def test_both_models_tables_and_agreement():
+    from bag_experiment.report import agreement_markdown, as_model
+    rows = [dict(strategy="normal_error", size="small", tilt_deg="0", random=False, success=True, cause="",
+                 oracle_cause="", lip_success=False, lip_cause="no_seal"),
+            dict(strategy="normal_error", size="small", tilt_deg="0", random=False, success=True, cause="",
+                 oracle_cause="", lip_success=True, lip_cause="")]
+    assert [r["success"] for r in as_model(rows, "lip")] == [False, True]
+    text = agreement_markdown(rows)
+    assert "| NE | 2 | 50.0 | 1 (no_seal 1) | 0 (–) |" in text

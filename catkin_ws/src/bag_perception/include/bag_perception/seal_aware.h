@@ -20,8 +20,8 @@ struct SealAwareConfig {
   double cup_radius = 0.025;
   // The footprint (cup_radius + edge_margin) must lie inside the outline and the body.
   // 0 by default: both distances already run to the centre of the outermost inside cell
-  // (half a cell short), and a rim that leaves the bag loses coverage and planarity. On
-  // bag_sim's small bag a 5 mm margin rejected patches that the oracle seals.
+  // (half a cell short), and a rim that leaves the bag loses coverage and planarity; a
+  // 5 mm margin rejected small-bag patches that seal.
   double edge_margin = 0.0;
   // Cell edge (m) of the outline grid in the bag's principal plane.
   double grid_resolution = 0.005;
@@ -38,9 +38,11 @@ struct SealAwareConfig {
   // Rim projection: angular bins and half width (m) of the rim annulus.
   int rim_bins = 24;
   double rim_band = 0.004;
-  // Hard seal limits, the cup's own (a 2.5 mm lip compliance, 5 mm interior clearance,
-  // 10 % perimeter stretch: Dex-Net 3.0 / SuctionNet, bag_sim's physics.yaml) less a
-  // margin for the depth noise left after voxel averaging: fraction of rim bins with a
+  // Hard seal limits of a stiff-lipped cup (2.5 mm lip compliance, 5 mm interior
+  // clearance, 10 % perimeter stretch: Dex-Net 3.0 / SuctionNet), less a margin for the
+  // depth noise left after voxel averaging. Deliberately stricter than a bellows cup
+  // needs: a patch that passes these seals on any cup of the kind. Frozen values, tuned on
+  // dev seeds only: fraction of rim bins with a
   // point, largest rim deviation from the rim plane (per-bin means), highest interior
   // cell above that plane, largest stretch between neighbouring rim bins, fraction of
   // empty interior cells (holes).
@@ -57,7 +59,7 @@ struct SealAwareConfig {
   // friction on its support (0.1-0.3 for wet frozen PVC, DESIGN.md).
   double max_support_angle = 0.52;
   // The approach is the rim plane's normal turned toward the table normal by up to this
-  // (rad): a retractable cup seats within ~25 deg of the surface (bag_sim assumes 25), and
+  // (rad): a retractable cup seats within ~20-30 deg of the surface (catalogues), and
   // 15 deg of turn stretches the rim by 3.5 % (the stretch check sees it).
   double max_approach_tilt = 0.26;
   // Moment arm (m) that costs 1 in the hold term (distance from the centre of mass).
