@@ -33,7 +33,9 @@ add_library(bag_perception_core
   src/core/grasp.cpp
   src/core/orientation.cpp
   src/core/parameters.cpp
-  src/core/report.cpp)
+  src/core/report.cpp
+  src/core/input_checks.cpp
+  src/core/pcd_guard.cpp)
 target_include_directories(bag_perception_core PUBLIC include ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 target_compile_definitions(bag_perception_core PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(bag_perception_core PUBLIC ${PCL_LIBRARIES} nlohmann_json::nlohmann_json)
@@ -79,6 +81,16 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_core PRIVATE
     BAGPICK_DEFAULT_REAL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/real"
     BAGPICK_PACKAGE_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")
+
+  # Message validation of the wrapper: links the nodelet library, needs no master.
+  catkin_add_gtest(test_conversions test/main.cpp test/test_conversions.cpp)
+  target_link_libraries(test_conversions bag_perception_nodelets ${catkin_LIBRARIES})
+
+  # grasp_cli on generated bad files (run as a child process, memory measured).
+  catkin_add_gtest(test_grasp_cli_corpus test/main.cpp test/test_grasp_cli_corpus.cpp)
+  target_link_libraries(test_grasp_cli_corpus nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_grasp_cli_corpus PRIVATE GRASP_CLI_PATH="$<TARGET_FILE:grasp_cli>")
+  add_dependencies(test_grasp_cli_corpus grasp_cli)
 
   # The real captures live beside the project (../shared/data/real or
   # $BAGPICK_REAL_DATA), never in it; a clone without them skips these, saying why.

@@ -28,6 +28,9 @@ enum class ErrorCode {
   kNotOrganized,
   kBoxOutsideImage,
   kNoValidPixel,
+  kMalformedCloud,
+  kMalformedTable,
+  kMalformedBoxes,
 };
 
 const char* toString(ErrorCode code);

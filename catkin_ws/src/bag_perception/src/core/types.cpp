@@ -13,6 +13,9 @@ const char* toString(ErrorCode code) {
     case ErrorCode::kNotOrganized: return "not_organized";
     case ErrorCode::kBoxOutsideImage: return "box_outside_image";
     case ErrorCode::kNoValidPixel: return "no_valid_pixel";
+    case ErrorCode::kMalformedCloud: return "malformed_cloud";
+    case ErrorCode::kMalformedTable: return "malformed_table";
+    case ErrorCode::kMalformedBoxes: return "malformed_boxes";
   }
   return "unknown";
 }

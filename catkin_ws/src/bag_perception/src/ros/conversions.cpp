@@ -1,7 +1,5 @@
 #include "bag_perception/ros/conversions.h"
 
-#include <sstream>
-
 #include <pcl_conversions/pcl_conversions.h>
 #include <ros/console.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -11,13 +9,6 @@
 namespace bag_perception {
 
 namespace {
-
-const sensor_msgs::PointField* findField(const sensor_msgs::PointCloud2& msg, const std::string& name) {
-  for (const auto& f : msg.fields) {
-    if (f.name == name) return &f;
-  }
-  return nullptr;
-}
 
 geometry_msgs::Quaternion quaternionMsg(const Eigen::Quaterniond& q) {
   geometry_msgs::Quaternion m;
@@ -30,32 +21,38 @@ geometry_msgs::Quaternion quaternionMsg(const Eigen::Quaterniond& q) {
 
 }  // namespace
 
-std::string checkCloudMessage(const sensor_msgs::PointCloud2& msg) {
-  std::ostringstream err;
-  for (const char* axis : {"x", "y", "z"}) {
-    const sensor_msgs::PointField* f = findField(msg, axis);
-    if (f == nullptr) {
-      err << "PointCloud2 has no '" << axis << "' field";
-      return err.str();
-    }
-    if (f->datatype != sensor_msgs::PointField::FLOAT32 || f->count != 1) {
-      err << "field '" << axis << "' must be one FLOAT32, got datatype " << int(f->datatype)
-          << " count " << f->count;
-      return err.str();
-    }
-    if (f->offset + 4 > msg.point_step) {
-      err << "field '" << axis << "' at offset " << f->offset << " exceeds point_step " << msg.point_step;
-      return err.str();
-    }
+CloudLayout cloudLayout(const sensor_msgs::PointCloud2& msg) {
+  CloudLayout layout;
+  layout.width = msg.width;
+  layout.height = msg.height;
+  layout.point_step = msg.point_step;
+  layout.row_step = msg.row_step;
+  layout.data_size = msg.data.size();
+  layout.is_bigendian = msg.is_bigendian;
+  for (const auto& f : msg.fields) layout.fields.push_back({f.name, f.offset, f.datatype, f.count});
+  return layout;
+}
+
+std::string checkCloudMessage(const sensor_msgs::PointCloud2& msg) { return checkCloudLayout(cloudLayout(msg)); }
+
+std::array<double, 4> planeCoefficients(const bag_msgs::PlaneCoefficients& msg) {
+  return {msg.coefficients[0], msg.coefficients[1], msg.coefficients[2], msg.coefficients[3]};
+}
+
+std::string checkPlaneMessage(const bag_msgs::PlaneCoefficients& msg) {
+  return checkPlaneCoefficients(planeCoefficients(msg));
+}
+
+std::string checkBoxesMessage(const bag_msgs::BoundingBoxes& msg) {
+  for (const auto& box : msg.bounding_boxes) {
+    std::string bad = checkDetectionBox(detectionBox(box));
+    if (!bad.empty()) return bad;
   }
-  const uint64_t row_bytes = static_cast<uint64_t>(msg.width) * msg.point_step;
-  if (msg.row_step < row_bytes) {
-    err << "row_step " << msg.row_step << " < width*point_step " << row_bytes;
-  } else if (msg.data.size() < static_cast<uint64_t>(msg.row_step) * msg.height) {
-    err << "data holds " << msg.data.size() << " bytes, header promises "
-        << static_cast<uint64_t>(msg.row_step) * msg.height;
-  }
-  return err.str();
+  return "";
+}
+
+DetectionBox detectionBox(const bag_msgs::BoundingBox& box) {
+  return DetectionBox{box.probability, box.xmin, box.ymin, box.xmax, box.ymax};
 }
 
 Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg) {
@@ -74,11 +71,7 @@ bag_msgs::PlaneCoefficients toMsg(const PlaneModel& plane, const std_msgs::Heade
 }
 
 PlaneModel fromMsg(const bag_msgs::PlaneCoefficients& msg) {
-  PlaneModel plane;
-  plane.normal = Eigen::Vector3f(msg.coefficients[0], msg.coefficients[1], msg.coefficients[2]);
-  plane.d = static_cast<float>(msg.coefficients[3]);
-  plane.inliers = msg.inliers;
-  return plane;
+  return planeFromCoefficients(planeCoefficients(msg), msg.inliers);
 }
 
 bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, Strategy strategy,

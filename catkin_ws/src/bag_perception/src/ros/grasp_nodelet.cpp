@@ -103,6 +103,8 @@ class GraspNodelet : public nodelet::Nodelet {
   void onBagCloud(const Cloud2::ConstPtr& cloud_msg, const Plane::ConstPtr& table_msg) {
     const std::string bad = checkCloudMessage(*cloud_msg);
     if (!bad.empty()) return log_->error("malformed_cloud", bad + "; dropped");
+    const std::string bad_table = checkPlaneMessage(*table_msg);
+    if (!bad_table.empty()) return log_->error("malformed_table", bad_table + "; dropped");
     try {
       const BoxPrior* prior = nullptr;
       BoxPrior found;
@@ -127,13 +129,21 @@ class GraspNodelet : public nodelet::Nodelet {
     }
   }
 
-  void onCloudAndBoxes(const Cloud2::ConstPtr& cloud_msg, const Boxes::ConstPtr& boxes_msg) {
+  // The most probable box at or above min_box_probability; null when there is none.
+  const bag_msgs::BoundingBox* mostProbableBox(const Boxes& boxes) const {
     const bag_msgs::BoundingBox* best = nullptr;
-    for (const auto& box : boxes_msg->bounding_boxes) {
+    for (const auto& box : boxes.bounding_boxes) {
       if (box.probability >= min_box_probability_ && (best == nullptr || box.probability > best->probability)) {
         best = &box;
       }
     }
+    return best;
+  }
+
+  void onCloudAndBoxes(const Cloud2::ConstPtr& cloud_msg, const Boxes::ConstPtr& boxes_msg) {
+    const std::string bad_boxes = checkBoxesMessage(*boxes_msg);
+    if (!bad_boxes.empty()) return log_->error("malformed_boxes", bad_boxes + "; dropped");
+    const bag_msgs::BoundingBox* best = mostProbableBox(*boxes_msg);
     if (best == nullptr) {
       NODELET_INFO_THROTTLE(5.0, "no bag box above min_box_probability; no pose published");
       return;
@@ -141,8 +151,7 @@ class GraspNodelet : public nodelet::Nodelet {
     const std::string bad = checkCloudMessage(*cloud_msg);
     if (!bad.empty()) return log_->error("malformed_cloud", bad + "; dropped");
     try {
-      const PixelBox box{static_cast<int>(best->xmin), static_cast<int>(best->ymin), static_cast<int>(best->xmax),
-                         static_cast<int>(best->ymax)};
+      const PixelBox box = toPixelBox(detectionBox(*best));
       const BoxGraspResult result = boxCentreGrasp(*toCloud(*cloud_msg), box, config_.grasp.box);
       publish({result.candidate}, cloud_msg->header);
     } catch (const PerceptionError& e) {
@@ -153,18 +162,14 @@ class GraspNodelet : public nodelet::Nodelet {
   // seal_aware + use_detector: the best box of a frame and the intrinsics fitted to its
   // organized cloud, kept for the bag cloud of the same stamp.
   void onBoxPrior(const Cloud2::ConstPtr& cloud_msg, const Boxes::ConstPtr& boxes_msg) {
-    const bag_msgs::BoundingBox* best = nullptr;
-    for (const auto& box : boxes_msg->bounding_boxes) {
-      if (box.probability >= min_box_probability_ && (best == nullptr || box.probability > best->probability)) {
-        best = &box;
-      }
-    }
+    const std::string bad_boxes = checkBoxesMessage(*boxes_msg);
+    if (!bad_boxes.empty()) return log_->error("malformed_boxes", bad_boxes + "; dropped");
+    const bag_msgs::BoundingBox* best = mostProbableBox(*boxes_msg);
     if (best == nullptr) return;
     const std::string bad = checkCloudMessage(*cloud_msg);
     if (!bad.empty()) return log_->error("malformed_cloud", bad + "; box dropped");
     try {
-      const PixelBox box{static_cast<int>(best->xmin), static_cast<int>(best->ymin), static_cast<int>(best->xmax),
-                         static_cast<int>(best->ymax)};
+      const PixelBox box = toPixelBox(detectionBox(*best));
       const BoxPrior prior = makeBoxPrior(*toCloud(*cloud_msg), box);
       std::lock_guard<std::mutex> lock(prior_mutex_);
       priors_.emplace_back(cloud_msg->header.stamp, prior);

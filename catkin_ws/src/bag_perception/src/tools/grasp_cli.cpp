@@ -5,6 +5,8 @@
 // Several clouds (frames of one static view) are fused per pixel before preprocessing.
 #include <cstdio>
 #include <iostream>
+#include <new>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "bag_perception/fusion.h"
 #include "bag_perception/grasp.h"
 #include "bag_perception/parameters.h"
+#include "bag_perception/pcd_guard.h"
 #include "bag_perception/preprocess.h"
 #include "bag_perception/report.h"
 #include "bag_perception/stage_timer.h"
@@ -91,21 +94,30 @@ bool parseArgs(int argc, char** argv, Options* opt, std::string* problem) {
   return true;
 }
 
+// A file refused before or by PCL's reader; cause names why (pcd_guard.h).
+struct InputFileError : std::runtime_error {
+  InputFileError(std::string cause_name, const std::string& message)
+      : std::runtime_error(message), cause(std::move(cause_name)) {}
+  std::string cause;
+};
+
+// The header is checked first, so PCL never allocates more than the file can hold.
+bp::Cloud::Ptr loadCloud(const std::string& path) {
+  const bp::PcdCheck check = bp::checkPcdFile(path);
+  if (!check.ok()) throw InputFileError(check.cause, check.message);
+  bp::Cloud::Ptr cloud(new bp::Cloud);
+  if (pcl::io::loadPCDFile(path, *cloud) != 0) throw InputFileError("unreadable_pcd", "PCL cannot read " + path);
+  return cloud;
+}
+
 nlohmann::json run(const Options& opt, const bp::PipelineConfig& config) {
   const bp::Strategy strategy = config.grasp.strategy;
-  bp::Cloud::Ptr cloud(new bp::Cloud);
-  if (pcl::io::loadPCDFile(opt.pcd_path, *cloud) != 0) {
-    throw std::runtime_error("cannot read " + opt.pcd_path);
-  }
+  bp::Cloud::Ptr cloud = loadCloud(opt.pcd_path);
   nlohmann::json out;
   out["cloud"] = {{"path", opt.pcd_path}, {"width", cloud->width}, {"height", cloud->height}};
   if (!opt.more_paths.empty()) {
     std::vector<bp::Cloud::ConstPtr> frames{cloud};
-    for (const auto& path : opt.more_paths) {
-      bp::Cloud::Ptr frame(new bp::Cloud);
-      if (pcl::io::loadPCDFile(path, *frame) != 0) throw std::runtime_error("cannot read " + path);
-      frames.push_back(frame);
-    }
+    for (const auto& path : opt.more_paths) frames.push_back(loadCloud(path));
     bp::FusionConfig fusion = config.fusion;
     fusion.frames = static_cast<int>(frames.size());
     if (fusion.min_valid > fusion.frames) fusion.min_valid = fusion.frames;
@@ -161,6 +173,15 @@ nlohmann::json run(const Options& opt, const bp::PipelineConfig& config) {
   return out;
 }
 
+// Every failure is one JSON object on stdout and exit code 1.
+int printError(const std::string& cause, const std::string& message) {
+  // A message may quote bytes of a corrupt file: invalid UTF-8 is replaced, not thrown on.
+  std::cout << nlohmann::json{{"error", cause}, {"message", message}}.dump(2, ' ', false,
+                                                                          nlohmann::json::error_handler_t::replace)
+            << std::endl;
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -185,11 +206,15 @@ int main(int argc, char** argv) {
   try {
     std::cout << run(opt, config).dump(2) << std::endl;
   } catch (const bp::PerceptionError& e) {
-    std::cout << nlohmann::json{{"error", bp::toString(e.code())}, {"message", e.what()}}.dump(2) << std::endl;
-    return 1;
+    return printError(bp::toString(e.code()), e.what());
+  } catch (const InputFileError& e) {
+    return printError(e.cause, e.what());
+  } catch (const std::bad_alloc&) {
+    return printError("out_of_memory", "not enough memory for this cloud");
   } catch (const std::exception& e) {
-    std::cerr << "grasp_cli: " << e.what() << std::endl;
-    return 1;
+    return printError("internal_error", e.what());
+  } catch (...) {
+    return printError("internal_error", "unknown exception");
   }
   return 0;
 }

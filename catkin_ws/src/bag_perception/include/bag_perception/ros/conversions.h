@@ -5,25 +5,38 @@
 #include <string>
 
 #include <Eigen/Geometry>
+#include <bag_msgs/BoundingBoxes.h>
 #include <bag_msgs/GraspCandidates.h>
 #include <bag_msgs/PlaneCoefficients.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/time.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include "bag_perception/input_checks.h"
 #include "bag_perception/strategies.h"
 #include "bag_perception/types.h"
 
 namespace bag_perception {
 
+// The header fields the core's checkCloudLayout validates.
+CloudLayout cloudLayout(const sensor_msgs::PointCloud2& msg);
+
 // Empty string when the message can be read as an x/y/z float cloud without reading
-// past its buffer; otherwise what is wrong with it.
+// past its buffer (checkCloudLayout); otherwise what is wrong with it.
 std::string checkCloudMessage(const sensor_msgs::PointCloud2& msg);
+
+// Empty string when the table plane is usable (checkPlaneCoefficients).
+std::string checkPlaneMessage(const bag_msgs::PlaneCoefficients& msg);
+
+// Empty string when every box is usable (checkDetectionBox); else the first problem.
+std::string checkBoxesMessage(const bag_msgs::BoundingBoxes& msg);
+DetectionBox detectionBox(const bag_msgs::BoundingBox& box);
 
 // Call checkCloudMessage first. Keeps width/height (organized clouds stay organized).
 Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg);
 
 bag_msgs::PlaneCoefficients toMsg(const PlaneModel& plane, const std_msgs::Header& header);
+// Unit normal; throws kMalformedTable on a plane checkPlaneMessage refuses.
 PlaneModel fromMsg(const bag_msgs::PlaneCoefficients& msg);
 
 // Candidates expressed in the target frame: positions by the full transform, normals and

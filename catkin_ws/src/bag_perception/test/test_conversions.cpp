@@ -1,0 +1,222 @@
+// Message validation of the ROS wrapper (checkCloudMessage, checkPlaneMessage, fromMsg,
+// checkBoxesMessage) on hand-built messages: no master, no nodelet. Each malformed case
+// names the problem it must be refused for.
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <sensor_msgs/PointField.h>
+
+#include "bag_perception/ros/conversions.h"
+
+namespace bp = bag_perception;
+using sensor_msgs::PointField;
+
+namespace {
+
+PointField field(const std::string& name, uint32_t offset, uint8_t datatype = PointField::FLOAT32,
+                 uint32_t count = 1) {
+  PointField f;
+  f.name = name;
+  f.offset = offset;
+  f.datatype = datatype;
+  f.count = count;
+  return f;
+}
+
+// A valid width x height x/y/z cloud, 12 bytes a point, every point (1, 2, 3).
+sensor_msgs::PointCloud2 goodCloud(uint32_t width = 4, uint32_t height = 3) {
+  sensor_msgs::PointCloud2 msg;
+  msg.width = width;
+  msg.height = height;
+  msg.fields = {field("x", 0), field("y", 4), field("z", 8)};
+  msg.point_step = 12;
+  msg.row_step = 12 * width;
+  msg.data.resize(static_cast<size_t>(msg.row_step) * height);
+  const float xyz[3] = {1.0f, 2.0f, 3.0f};
+  for (size_t i = 0; i < msg.data.size(); i += 12) std::memcpy(&msg.data[i], xyz, sizeof(xyz));
+  return msg;
+}
+
+// The refusal text contains `expected`.
+void expectRefused(const sensor_msgs::PointCloud2& msg, const std::string& expected) {
+  const std::string bad = bp::checkCloudMessage(msg);
+  EXPECT_NE(bad.find(expected), std::string::npos) << "got '" << bad << "', wanted '" << expected << "'";
+}
+
+bag_msgs::PlaneCoefficients plane(double a, double b, double c, double d) {
+  bag_msgs::PlaneCoefficients msg;
+  msg.coefficients = {a, b, c, d};
+  msg.inliers = 100;
+  return msg;
+}
+
+bag_msgs::BoundingBoxes boxes(double probability, int64_t xmin, int64_t ymin, int64_t xmax, int64_t ymax) {
+  bag_msgs::BoundingBoxes msg;
+  bag_msgs::BoundingBox box;
+  box.probability = probability;
+  box.xmin = xmin;
+  box.ymin = ymin;
+  box.xmax = xmax;
+  box.ymax = ymax;
+  msg.bounding_boxes.push_back(box);
+  return msg;
+}
+
+}  // namespace
+
+TEST(CloudMessage, GoodCloudIsAcceptedAndConverts) {
+  const sensor_msgs::PointCloud2 msg = goodCloud();
+  ASSERT_EQ(bp::checkCloudMessage(msg), "");
+  const bp::Cloud::Ptr cloud = bp::toCloud(msg);
+  EXPECT_EQ(cloud->width, 4u);
+  EXPECT_EQ(cloud->height, 3u);
+  EXPECT_FLOAT_EQ(cloud->points[11].z, 3.0f);
+}
+
+TEST(CloudMessage, RowPaddingAndExtraFieldsAreAccepted) {
+  sensor_msgs::PointCloud2 msg = goodCloud(4, 3);
+  msg.fields.push_back(field("rgb", 12, PointField::UINT32));
+  msg.fields.push_back(field("intensity", 16, PointField::FLOAT64));
+  msg.point_step = 24;
+  msg.row_step = 24 * 4 + 8;  // 8 bytes of padding after each row
+  msg.data.assign(static_cast<size_t>(msg.row_step) * 3, 0);
+  EXPECT_EQ(bp::checkCloudMessage(msg), "");
+}
+
+// The reported crash: 0xFFFFFFFE + 4 wrapped in 32 bits and passed the bound.
+TEST(CloudMessage, OffsetThatWraps32BitsIsRefused) {
+  sensor_msgs::PointCloud2 msg = goodCloud(640, 480);
+  msg.fields[2].offset = 0xFFFFFFFEu;
+  expectRefused(msg, "field 'z' at offset 4294967294");
+}
+
+TEST(CloudMessage, FieldPastPointStepIsRefused) {
+  sensor_msgs::PointCloud2 msg = goodCloud();
+  msg.fields[1].offset = 9;  // 9 + 4 > 12
+  expectRefused(msg, "field 'y' at offset 9 with 1 x 4 bytes exceeds point_step 12");
+}
+
+TEST(CloudMessage, OtherFieldSizeTimesCountPastPointStepIsRefused) {
+  sensor_msgs::PointCloud2 msg = goodCloud();
+  msg.fields.push_back(field("normal", 4, PointField::FLOAT32, 3));  // 4 + 12 > 12
+  expectRefused(msg, "field 'normal' at offset 4 with 3 x 4 bytes exceeds point_step 12");
+  msg.fields.back() = field("huge", 0, PointField::FLOAT64, 0x40000000u);  // 8 x 2^30 wraps 32 bits to 0
+  expectRefused(msg, "field 'huge' at offset 0 with 1073741824 x 8 bytes exceeds point_step 12");
+}
+
+TEST(CloudMessage, UnknownDatatypeIsRefused) {
+  sensor_msgs::PointCloud2 msg = goodCloud();
+  msg.fields.push_back(field("rgb", 0, 13));
+  expectRefused(msg, "field 'rgb' has unknown datatype 13");
+}
+
+TEST(CloudMessage, BigEndianIsRefusedByName) {
+  sensor_msgs::PointCloud2 msg = goodCloud();
+  msg.is_bigendian = true;
+  EXPECT_EQ(bp::checkCloudMessage(msg), "unsupported: big-endian cloud");
+}
+
+TEST(CloudMessage, MissingDuplicateOrWrongTypeAxisIsRefused) {
+  sensor_msgs::PointCloud2 msg = goodCloud();
+  msg.fields[1].name = "x";
+  expectRefused(msg, "field 'x' appears more than once");
+  msg.fields[1].name = "q";
+  expectRefused(msg, "PointCloud2 has no 'y' field");
+  msg = goodCloud();
+  msg.fields[2].datatype = PointField::FLOAT64;
+  msg.point_step = 16;
+  msg.row_step = 16 * 4;
+  msg.data.resize(16 * 4 * 3);
+  expectRefused(msg, "field 'z' must be one FLOAT32, got datatype 8 count 1");
+}
+
+TEST(CloudMessage, RowStepShorterThanARowIsRefused) {
+  sensor_msgs::PointCloud2 msg = goodCloud(4, 3);
+  msg.row_step = 47;
+  msg.data.resize(47 * 3);
+  expectRefused(msg, "row_step 47 < width*point_step 48");
+}
+
+TEST(CloudMessage, DataLengthMustMatchRowStepTimesHeight) {
+  sensor_msgs::PointCloud2 msg = goodCloud(4, 3);
+  msg.data.pop_back();
+  expectRefused(msg, "data holds 143 bytes, header says row_step*height = 144");
+  msg.data.resize(200);
+  expectRefused(msg, "data holds 200 bytes, header says row_step*height = 144");
+}
+
+// width x point_step and row_step x height are far beyond 32 bits here.
+TEST(CloudMessage, GiantHeaderOverSmallDataIsRefused) {
+  sensor_msgs::PointCloud2 msg = goodCloud(4, 3);
+  msg.width = 0xFFFFFFFFu;
+  msg.row_step = 0xFFFFFFFFu;
+  expectRefused(msg, "row_step 4294967295 < width*point_step 51539607540");
+  msg = goodCloud(4, 3);
+  msg.height = 0xFFFFFFFFu;
+  expectRefused(msg, "data holds 144 bytes, header says row_step*height = 206158430160");
+}
+
+TEST(CloudMessage, EmptyCloudPassesTheLayoutCheck) {
+  // Nothing to read past: the core answers it with empty_input.
+  EXPECT_EQ(bp::checkCloudMessage(goodCloud(0, 0)), "");
+}
+
+TEST(CloudLayout, PointCountBeyondIntIsRefused) {
+  bp::CloudLayout layout;
+  layout.width = 1u << 16;
+  layout.height = 1u << 16;
+  layout.point_step = 12;
+  layout.row_step = 12u << 16;
+  layout.data_size = layout.row_step * layout.height;
+  layout.fields = {{"x", 0, bp::kFloat32, 1}, {"y", 4, bp::kFloat32, 1}, {"z", 8, bp::kFloat32, 1}};
+  EXPECT_EQ(bp::checkCloudLayout(layout), "width*height 4294967296 exceeds 2147483647 points");
+}
+
+TEST(PlaneMessage, UnitAndScaledPlanesAreAccepted) {
+  EXPECT_EQ(bp::checkPlaneMessage(plane(0, 0, -1, 0.8)), "");
+  const bp::PlaneModel scaled = bp::fromMsg(plane(0, 0, -2, 1.6));
+  EXPECT_FLOAT_EQ(scaled.normal.z(), -1.0f);
+  EXPECT_FLOAT_EQ(scaled.d, 0.8f);
+  EXPECT_EQ(scaled.inliers, 100);
+}
+
+TEST(PlaneMessage, NonFiniteZeroAndDegeneratePlanesAreRefused) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(bp::checkPlaneMessage(plane(nan, 0, 1, 0)), "table plane coefficients must be finite (NaN or inf given)");
+  EXPECT_EQ(bp::checkPlaneMessage(plane(0, 0, 1, -inf)), "table plane coefficients must be finite (NaN or inf given)");
+  EXPECT_EQ(bp::checkPlaneMessage(plane(0, 0, 0, 0)), "table plane coefficients are all zero");
+  EXPECT_EQ(bp::checkPlaneMessage(plane(0, 0, 0, 0.8)), "table plane normal (a, b, c) is zero");
+  EXPECT_EQ(bp::checkPlaneMessage(plane(1e-12, 0, 0, 0.8)), "table plane normal (a, b, c) is zero");
+  EXPECT_EQ(bp::checkPlaneMessage(plane(1e-5, 0, 0, 1e300)), "table plane is out of float range");
+}
+
+TEST(PlaneMessage, FromMsgThrowsMalformedTable) {
+  try {
+    bp::fromMsg(plane(std::numeric_limits<double>::quiet_NaN(), 0, 0, 0));
+    FAIL() << "a NaN plane was accepted";
+  } catch (const bp::PerceptionError& e) {
+    EXPECT_EQ(e.code(), bp::ErrorCode::kMalformedTable);
+    EXPECT_STREQ(bp::toString(e.code()), "malformed_table");
+  }
+}
+
+TEST(BoxesMessage, GoodBoxIsAcceptedAndCastExactly) {
+  const bag_msgs::BoundingBoxes msg = boxes(0.9, 10, 20, 30, 40);
+  EXPECT_EQ(bp::checkBoxesMessage(msg), "");
+  const bp::PixelBox box = bp::toPixelBox(bp::detectionBox(msg.bounding_boxes[0]));
+  EXPECT_EQ(box.xmin, 10);
+  EXPECT_EQ(box.ymax, 40);
+}
+
+TEST(BoxesMessage, BadProbabilityInvertedOrOutOfIntBoxesAreRefused) {
+  EXPECT_EQ(bp::checkBoxesMessage(boxes(std::nan(""), 0, 0, 1, 1)), "box probability must be in [0, 1], got nan");
+  EXPECT_EQ(bp::checkBoxesMessage(boxes(1.5, 0, 0, 1, 1)), "box probability must be in [0, 1], got 1.5");
+  EXPECT_EQ(bp::checkBoxesMessage(boxes(0.9, 5, 0, 4, 1)), "box [5,0,4,1] has min > max");
+  // 2^32 + 10 would be cast to 10, a box inside the image.
+  EXPECT_EQ(bp::checkBoxesMessage(boxes(0.9, 4294967306LL, 0, 4294967306LL, 1)),
+            "box bound 4294967306 is outside the int range");
+}
