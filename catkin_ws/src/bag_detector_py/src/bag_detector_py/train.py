@@ -187,7 +187,7 @@ def main(argv=None):
           % (a.width, count_parameters(model), a.input_size, device))
     rng = np.random.default_rng(a.seed + 1000 * start_epoch)
     aug = AugmentConfig()
-    from tqdm import tqdm
+    from bag_detector_py.progress import progress
     t0 = time.time()
     prior_time = history[-1]["time_s"] if history else 0.0
     epoch = start_epoch
@@ -197,7 +197,7 @@ def main(argv=None):
             g["lr"] = lr_at(epoch)
         tot, n, parts_sum = 0.0, 0, {}
         nb = (len(train_s) + a.batch_size - 1) // a.batch_size
-        bar = tqdm(batches(train_s, a.batch_size, rng, augment=not a.no_augment, aug_cfg=aug), total=nb,
+        bar = progress(batches(train_s, a.batch_size, rng, augment=not a.no_augment, aug_cfg=aug), total=nb,
                    desc="epoch %d/%d" % (epoch, a.epochs), leave=False, file=sys.stdout, mininterval=2.0)
         for x, t in bar:
             loss, parts = loss_fn(model(x.to(device)), t)
