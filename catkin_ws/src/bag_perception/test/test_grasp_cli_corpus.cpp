@@ -24,8 +24,8 @@
 
 namespace {
 
-// grasp_cli's own resident size (libraries, PCL, the JSON) on a tiny input is ~15 MB.
-constexpr uint64_t kBaseBytes = 64ull << 20;
+// grasp_cli's own resident size (its libraries: PCL, VTK, Boost) on a tiny input is ~62 MB.
+constexpr uint64_t kBaseBytes = 96ull << 20;
 // The child may not map more than this: a header-driven allocation fails instead of
 // taking the machine's memory.
 constexpr rlim_t kAddressSpaceLimit = 2ull << 30;
@@ -139,7 +139,7 @@ class GraspCliCorpus : public ::testing::Test {
     return path;
   }
 
-  // The named cause, exit code 1, bounded memory; and the cause returned for the log.
+  // Exit code 1 with the named cause in the JSON, no signal, no hang, bounded memory.
   void expectRefused(const std::string& path, const std::string& cause) {
     struct stat st {};
     const uint64_t file_size = (stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) ? st.st_size : 0;
@@ -151,7 +151,8 @@ class GraspCliCorpus : public ::testing::Test {
     ASSERT_FALSE(j.is_discarded()) << path << ": stdout is not JSON: " << out.stdout_text;
     EXPECT_EQ(j.value("error", std::string()), cause) << path << ": " << out.stdout_text;
     EXPECT_LT(out.max_rss_bytes, 2 * file_size + kBaseBytes) << path;
-    std::printf("corpus %-28s %-20s rss %6.1f MB, file %8llu bytes\n", path.substr(dir_.size() + 1).c_str(),
+    const std::string name = path.rfind(dir_, 0) == 0 ? path.substr(dir_.size() + 1) : path;
+    std::printf("corpus %-28s %-20s rss %6.1f MB, file %8llu bytes\n", name.c_str(),
                 cause.c_str(), out.max_rss_bytes / 1048576.0, static_cast<unsigned long long>(file_size));
   }
 
