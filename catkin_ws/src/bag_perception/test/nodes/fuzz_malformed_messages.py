@@ -88,7 +88,7 @@ def offset_wraps_32_bits(m, rng):
 
 
 def axis_missing(m, rng):
-    m.fields[rng.integers(3)].name = str(rng.choice(["", "X", "a", "xyz", "z\0"]))
+    m.fields[rng.integers(3)].name = ["", "X", "a", "xyz", "z "][rng.integers(5)]
 
 
 def axis_twice(m, rng):
@@ -198,6 +198,7 @@ class FuzzNodelets(unittest.TestCase):
         while time.time() < deadline and any(p.get_num_connections() < 1 for p in self.pubs.values()):
             time.sleep(0.1)
         self.stamp_ns = rospy.Time.now().to_nsec()
+        self.defect_by_stamp = {}
 
     def _on_output(self, msg, topic):
         # The test publishes on /preprocess/* itself: count only what the manager sends.
@@ -250,8 +251,17 @@ class FuzzNodelets(unittest.TestCase):
 
     def _mutated(self, good):
         msg = copy_cloud(good)
-        self.rng.choice(CLOUD_MUTATIONS)(msg, self.rng)
+        mutation = CLOUD_MUTATIONS[self.rng.integers(len(CLOUD_MUTATIONS))]
+        mutation(msg, self.rng)
+        self.defect_by_stamp[msg.header.stamp.to_nsec()] = mutation.__name__
         return msg
+
+    def _published_since(self, before):
+        """topic -> defects (by input stamp) of what the manager published after `before`."""
+        with self.lock:
+            return {t: [self.defect_by_stamp.get(m.header.stamp.to_nsec(), "other") for m in v[before[t]:]
+                        if hasattr(m, "header")] or len(v) - before[t]
+                    for t, v in self.outputs.items() if len(v) > before[t]}
 
     def _send_named_giants(self):
         """The reported crash (640x480, z at 0xFFFFFFFE) and header sizes far past the data."""
@@ -320,7 +330,7 @@ class FuzzNodelets(unittest.TestCase):
         time.sleep(2.0)
         rospy.loginfo("fuzz: %d malformed messages in %.1f s", sent, time.time() - t0)
         self.assertGreaterEqual(sent, 10000)
-        self.assertEqual(self._counts(), before, "something was published for a malformed message")
+        self.assertEqual(self._published_since(before), {}, "something was published for a malformed message")
 
         self.assertEqual(self._manager_pid(), pid, "the manager was restarted")
         last = self._good_outputs()
