@@ -175,4 +175,25 @@ Status SafetyEnvelope::checkTrajectory(const Trajectory& traj) const {
   return Status::Ok();
 }
 
+Status checkApproachDirection(const Eigen::Vector3d& approach, double max_tilt) {
+  const double n = approach.norm();
+  if (!std::isfinite(n) || n < 1e-9) return Status::Fail("invalid_input", "approach direction is not a vector");
+  const double tilt = std::acos(std::clamp(-approach.z() / n, -1.0, 1.0));
+  if (tilt <= max_tilt) return Status::Ok();
+  return Status::Fail("approach_not_downward",
+                      "cup axis " + std::to_string(tilt * 180.0 / M_PI) + " deg from straight down (limit " +
+                          std::to_string(max_tilt * 180.0 / M_PI) + " deg)");
+}
+
+Status checkJointState(const StateSample& s, const RobotModel& model, double max_age) {
+  if (!s.plausible) return Status::Fail("implausible_state", "robot state rejected: " + s.why);
+  if (!(s.age <= max_age))
+    return Status::Fail("stale_state", "robot state is " + std::to_string(s.age) + " s old (limit " +
+                                           std::to_string(max_age) + " s)" + (s.why.empty() ? "" : ": " + s.why));
+  if (!s.q.allFinite()) return Status::Fail("implausible_state", "robot state has non-finite joints");
+  if (!model.withinLimits(s.q, 1e-6))
+    return Status::Fail("implausible_state", "robot state " + formatJoints(s.q) + " outside the joint limits");
+  return Status::Ok();
+}
+
 }  // namespace ur5sc

@@ -119,6 +119,9 @@ ControllerConfig loadControllerConfig(const std::string& yaml_path) {
       throw std::runtime_error("config: 'pick.max_seal_attempts' must be an integer in [1, 100]");
     c.pick.max_seal_attempts = static_cast<int>(v);
   }
+  if (pk["max_approach_tilt_deg"])  // optional, default in PickConfig
+    c.pick.max_approach_tilt = num(pk, "max_approach_tilt_deg", "pick.") * M_PI / 180.0;
+  if (pk["max_state_age"]) c.pick.max_state_age = num(pk, "max_state_age", "pick.");
   c.pick.place_position = v3(pk, "place_position", "pick.");
   const auto qv = vec(pk, "place_quat_xyzw", "pick.", 4);
   c.pick.place_orientation = Eigen::Quaterniond(qv[3], qv[0], qv[1], qv[2]);
@@ -170,6 +173,13 @@ void validateConfig(const ControllerConfig& c) {
     throw std::runtime_error("config: 'pick.motion_timeout_factor' must be >= 1");
   if (std::fabs(c.pick.place_orientation.norm() - 1.0) > 1e-3)
     throw std::runtime_error("config: 'pick.place_quat_xyzw' must be a unit quaternion");
+  if (!(c.pick.max_approach_tilt > 0.0 && c.pick.max_approach_tilt <= M_PI / 2 + 1e-12))
+    throw std::runtime_error("config: 'pick.max_approach_tilt_deg' must be in (0, 90]");
+  const Eigen::Vector3d place_axis = c.pick.place_orientation.normalized().toRotationMatrix().col(2);
+  if (!checkApproachDirection(place_axis, c.pick.max_approach_tilt).ok)
+    throw std::runtime_error("config: 'pick.place_quat_xyzw' points the cup outside 'pick.max_approach_tilt_deg'");
+  if (!(c.pick.max_state_age > 0.0 && c.pick.max_state_age <= 1.0))
+    throw std::runtime_error("config: 'pick.max_state_age' must be in (0, 1] s");
   positive(c.sim.dt, "sim.dt");
   positive(c.sim.rise_tau, "sim.vacuum_rise_time_constant");
   positive(c.sim.decay_tau, "sim.vacuum_decay_time_constant");
@@ -246,6 +256,9 @@ Status PickSequencer::plan(const Pose& grasp, const JointVector& q0, PickPlan& p
     return Status::Fail("invalid_input", "grasp pose is not finite or not a rotation");
   p.grasp = grasp;
   p.approach = grasp.linear().col(2);
+  step = "grasp";
+  Status s = checkApproachDirection(p.approach, cfg_.pick.max_approach_tilt);
+  if (!s.ok) return s;
   p.pregrasp = grasp;
   p.pregrasp.translation() -= cfg_.pick.pregrasp_distance * p.approach;
   p.pushed = grasp;
@@ -253,8 +266,7 @@ Status PickSequencer::plan(const Pose& grasp, const JointVector& q0, PickPlan& p
   p.lifted = p.pushed;
   p.lifted.translation() -= (cfg_.pick.push_depth + cfg_.pick.lift_distance) * p.approach;
   p.place = makePose(cfg_.pick.place_position, cfg_.pick.place_orientation);
-  Status s;
-  step = "grasp";  // the contact and pushed points must be in the envelope too
+  // the contact and pushed points must be in the envelope too
   if (!(s = safety_.checkTarget(p.grasp)).ok) return s;
   if (!(s = safety_.checkTarget(p.pushed)).ok) return s;
   step = "pre_grasp";
@@ -313,13 +325,43 @@ Status PickSequencer::planPlaceAndHome(PickPlan& p, std::string& step) {
 }
 
 // ---------------------------------------------------------------- execution
+// Fresh, plausible joint state or the named reason why there is none.
+Status PickSequencer::currentState(Backend& b, JointVector& q) const {
+  const StateSample st = b.jointState();
+  const Status s = checkJointState(st, *model_, cfg_.pick.max_state_age);
+  if (s.ok) q = st.q;
+  return s;
+}
+
 Status PickSequencer::exec(Backend& b, const Trajectory& tr, ExecOptions opts) {
   // The envelope once more, right before the hardware sees it ("whatever sent it").
   Status s = safety_.checkTrajectory(tr);
   if (!s.ok) return s;
+  // The arm must be where the plan starts, known from fresh state (never move on a guess).
+  JointVector q;
+  if (!(s = currentState(b, q)).ok) return s;
+  constexpr double kStartTolerance = 0.01;  // rad; the backends arrive within 0.002
+  const double off = tr.empty() ? 0.0 : (q - tr.q.front()).cwiseAbs().maxCoeff();
+  if (off > kStartTolerance)
+    return Status::Fail("state_mismatch", "arm at " + formatJoints(q) + " is " + std::to_string(off) +
+                                              " rad from the start of '" + tr.name + "'");
   opts.timeout = tr.duration() * cfg_.pick.motion_timeout_factor + 1.0;
+  opts.max_state_age = cfg_.pick.max_state_age;
   if (on_trajectory) on_trajectory(tr);
   return b.execute(tr, opts);
+}
+
+// A carry that failed: the arm has stopped with the bag on the cup. Only a reported seal
+// loss (nothing held any more) turns the vacuum off; on any other failure (state lost,
+// timeout, link down) the bag may still hang on the cup, and releasing it where the arm
+// stopped would drop it, so the vacuum stays on.
+void PickSequencer::stopCarrying(Backend& b, const VacuumContext& ctx, Status& s) {
+  if (s.cause == "seal_lost") {
+    if (on_vacuum) on_vacuum(false);
+    b.setVacuum(false, ctx);
+    return;
+  }
+  s.detail += "; vacuum kept ON: the bag may hang on the cup where the arm stopped";
 }
 
 PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int max_seal_attempts) {
@@ -368,7 +410,8 @@ PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int 
     PickPlan plan;
     Status s;
     std::string step;
-    const JointVector q0 = b.jointPositions();
+    JointVector q0;
+    if (!(s = currentState(b, q0)).ok) return fail(s, "state");
     std::string details;
     out.grasp_index = -1;
     for (std::size_t i = next; i < grasps.size(); ++i) {
@@ -424,6 +467,15 @@ PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int 
       b.wait(std::min(cfg_.sim.dt, pc.seal_timeout - (b.now() - tw) + 1e-9));
       p = b.vacuumPressure();
     }
+    JointVector q_seal;
+    if (!(s = currentState(b, q_seal)).ok) {
+      // The pressure reading is not current either. The bag still lies on the table, so
+      // releasing here drops nothing; the arm stays where it is.
+      if (on_vacuum) on_vacuum(false);
+      b.setVacuum(false, ctx);
+      record(gi, "seal", s, true, p, t_attempt);
+      return fail(s, "seal");
+    }
     if (p < pc.seal_pressure_threshold) {
       const std::string diag = b.diagnosis();
       if (on_vacuum) on_vacuum(false);
@@ -453,16 +505,15 @@ PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int 
     monitored.monitor_vacuum = true;
     monitored.min_pressure = pc.seal_pressure_threshold;
     monitored.starts_lift = true;
+    monitored.holding = true;
     if (!(s = exec(b, plan.lift_line, monitored)).ok) {
-      if (on_vacuum) on_vacuum(false);
-      b.setVacuum(false, ctx);
+      stopCarrying(b, ctx, s);
       record(gi, "lift", s, true, p, t_attempt);
       return fail(s, "lift");
     }
     monitored.starts_lift = false;
     if (!(s = exec(b, plan.to_place, monitored)).ok) {
-      if (on_vacuum) on_vacuum(false);
-      b.setVacuum(false, ctx);
+      stopCarrying(b, ctx, s);
       record(gi, "place", s, true, p, t_attempt);
       return fail(s, "place");
     }

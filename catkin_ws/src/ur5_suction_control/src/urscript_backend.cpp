@@ -72,18 +72,21 @@ int connectTcp(const std::string& host, int port, double timeout_s) {
   fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
   return fd;
 }
-// Reads exactly n bytes; false on EOF/error/stop.
-bool readAll(int fd, uint8_t* buf, size_t n, const std::atomic<bool>& stop) {
+// Reads exactly n bytes; false on EOF/error/stop or when nothing arrives for idle_s.
+bool readAll(int fd, uint8_t* buf, size_t n, const std::atomic<bool>& stop, double idle_s) {
   size_t got = 0;
+  auto last = std::chrono::steady_clock::now();
   while (got < n) {
     if (stop.load()) return false;
     const ssize_t r = ::recv(fd, buf + got, n - got, 0);
     if (r == 0) return false;
     if (r < 0) {
-      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) continue;
-      return false;
+      if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return false;
+      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count() > idle_s) return false;
+      continue;
     }
     got += static_cast<size_t>(r);
+    last = std::chrono::steady_clock::now();
   }
   return true;
 }
@@ -139,64 +142,118 @@ UrScriptBackend::~UrScriptBackend() {
   if (script_fd_ >= 0) ::close(script_fd_);
 }
 
+// Retries back off exponentially while the link keeps failing (refused, garbage, silent)
+// and start again at reconnect_interval after a link that delivered good state.
 void UrScriptBackend::rtLoop() {
-  std::vector<uint8_t> buf;
   bool first = true;
+  double backoff = cfg_.reconnect_interval;
   while (!stop_) {
     const int fd = connectTcp(cfg_.host, cfg_.rt_port, 0.5);
-    if (fd < 0) {
-      std::this_thread::sleep_for(std::chrono::duration<double>(cfg_.reconnect_interval));
-      continue;
+    if (fd >= 0) {
+      if (!first) ++reconnects_;
+      first = false;
+      rt_fd_ = fd;
+      const bool good = readPackets(fd);
+      rt_fd_ = -1;
+      ::close(fd);
+      if (good) backoff = cfg_.reconnect_interval;
     }
-    if (!first) ++reconnects_;
-    first = false;
-    rt_fd_ = fd;
-    while (!stop_) {
-      uint8_t hdr[4];
-      if (!readAll(fd, hdr, 4, stop_)) break;
-      const uint32_t size = (uint32_t(hdr[0]) << 24) | (uint32_t(hdr[1]) << 16) |
-                            (uint32_t(hdr[2]) << 8) | uint32_t(hdr[3]);
-      if (size < 8 || size > 1 << 16) break;  // lost framing: reconnect
-      buf.resize(size);
-      std::memcpy(buf.data(), hdr, 4);
-      if (!readAll(fd, buf.data() + 4, size - 4, stop_)) break;
-      RtState s;
-      if (parseRtPacket(buf.data(), buf.size(), s)) {
-        std::lock_guard<std::mutex> lk(mu_);
-        state_ = s;
-        have_state_ = true;
-        state_time_ = std::chrono::steady_clock::now();
-      }
-    }
-    rt_fd_ = -1;
-    ::close(fd);
+    sleepUnlessStopped(backoff);
+    backoff = std::min(2.0 * backoff, cfg_.reconnect_max_interval);
   }
 }
 
-bool UrScriptBackend::latest(RtState& s, double& age) const {
-  std::lock_guard<std::mutex> lk(mu_);
-  if (!have_state_) return false;
-  s = state_;
-  age = std::chrono::duration<double>(std::chrono::steady_clock::now() - state_time_).count();
-  return true;
+bool UrScriptBackend::readPackets(int fd) {
+  constexpr double kGoodLink = 1.0;  // s of plausible state before the back-off resets
+  std::vector<uint8_t> buf;
+  std::chrono::steady_clock::time_point good_since{};
+  bool any_good = false;
+  while (!stop_) {
+    uint8_t hdr[4];
+    if (!readAll(fd, hdr, 4, stop_, cfg_.state_timeout)) break;
+    const uint32_t size = (uint32_t(hdr[0]) << 24) | (uint32_t(hdr[1]) << 16) |
+                          (uint32_t(hdr[2]) << 8) | uint32_t(hdr[3]);
+    if (size < kRtOffsetDigitalInputs + 8 || size > 1 << 16) {  // lost framing: reconnect
+      reject("framing error (size field " + std::to_string(size) + ")");
+      break;
+    }
+    buf.resize(size);
+    std::memcpy(buf.data(), hdr, 4);
+    if (!readAll(fd, buf.data() + 4, size - 4, stop_, cfg_.state_timeout)) break;
+    RtState s;
+    const std::string why = parseRtPacket(buf.data(), buf.size(), s) ? implausible(s) : "malformed packet";
+    if (!why.empty()) {
+      reject(why);
+      continue;
+    }
+    accept(s);
+    if (!any_good) good_since = std::chrono::steady_clock::now();
+    any_good = true;
+  }
+  return any_good &&
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - good_since).count() > kGoodLink;
 }
+
+std::string UrScriptBackend::implausible(const RtState& s) const {
+  if (!s.q_actual.allFinite() || !s.qd_actual.allFinite()) return "non-finite joint values";
+  for (int i = 0; i < kDof; ++i)
+    if (std::fabs(s.q_actual[i]) > cfg_.max_abs_joint)
+      return "joint " + std::to_string(i) + " at " + std::to_string(s.q_actual[i]) + " rad, beyond the hardware range";
+  std::lock_guard<std::mutex> lk(mu_);
+  // Encoders never read exactly 0.0 on all six joints; a controller that lost its state
+  // (or a broken bridge) does. Refused unless the arm was last seen at zero.
+  if (s.q_actual.isZero(0.0) && have_state_ && !state_.q_actual.isZero(1e-3))
+    return "all-zero joints while the arm was last at " + formatJoints(state_.q_actual);
+  return "";
+}
+
+void UrScriptBackend::accept(const RtState& s) {
+  std::lock_guard<std::mutex> lk(mu_);
+  state_ = s;
+  have_state_ = true;
+  state_time_ = std::chrono::steady_clock::now();
+}
+
+void UrScriptBackend::reject(const std::string& why) {
+  ++rejected_;
+  std::lock_guard<std::mutex> lk(mu_);
+  reject_why_ = why;
+  reject_time_ = std::chrono::steady_clock::now();
+}
+
+void UrScriptBackend::sleepUnlessStopped(double seconds) const {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!stop_ && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
+StateSample UrScriptBackend::sample(RtState* raw) const {
+  StateSample out;
+  std::lock_guard<std::mutex> lk(mu_);
+  const bool rejected_last = !reject_why_.empty() && (!have_state_ || reject_time_ > state_time_);
+  if (rejected_last) out.why = reject_why_ + " (" + std::to_string(rejected_.load()) + " packets rejected)";
+  // Data rejected after the last accepted packet: what the link says now is not the arm.
+  out.plausible = !rejected_last;
+  if (!have_state_) return out;  // age infinite
+  out.q = state_.q_actual;
+  out.age = std::chrono::duration<double>(std::chrono::steady_clock::now() - state_time_).count();
+  if (raw) *raw = state_;
+  return out;
+}
+
+StateSample UrScriptBackend::jointState() { return sample(nullptr); }
 
 bool UrScriptBackend::waitForState(double timeout_s) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  RtState s;
-  double age;
   while (std::chrono::steady_clock::now() < end) {
-    if (latest(s, age) && age < cfg_.state_timeout) return true;
+    const StateSample s = jointState();
+    if (s.plausible && s.age < cfg_.state_timeout) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   return false;
 }
 
-JointVector UrScriptBackend::jointPositions() {
-  RtState s;
-  double age;
-  return latest(s, age) ? s.q_actual : JointVector::Zero();
-}
+JointVector UrScriptBackend::jointPositions() { return jointState().q; }
 
 Status UrScriptBackend::sendScript(const std::string& body) {
   const std::string prog = "def bagpick_cmd():\n" + body + "end\n";
@@ -228,33 +285,55 @@ std::string UrScriptBackend::movelScript(const JointVector& q, double a, double 
   return s.str();
 }
 
+// Stops the arm; while the cup holds the bag the same program asserts the vacuum output
+// again, so nothing between the stop and an operator releases it.
+Status UrScriptBackend::stopArm(bool holding) {
+  const std::string vac = "  set_digital_out(" + std::to_string(cfg_.vacuum_output) + ", True)\n";
+  return sendScript((holding ? vac : std::string()) + "  stopj(4.0)\n");
+}
+
+// Nothing is sent unless the state is fresh and plausible; during the motion the state
+// must stay so, else the arm is stopped (state_lost).
 Status UrScriptBackend::execute(const Trajectory& traj, const ExecOptions& opts) {
   if (traj.empty()) return Status::Fail("backend_error", "empty trajectory");
+  const double max_age = opts.max_state_age > 0 ? opts.max_state_age : cfg_.max_state_age;
+  StateSample st = jointState();
+  if (!st.plausible) return Status::Fail("implausible_state", "'" + traj.name + "' not sent: " + st.why);
+  if (!(st.age <= max_age))
+    return Status::Fail("stale_state", "'" + traj.name + "' not sent: robot state " + std::to_string(st.age) +
+                                           " s old (limit " + std::to_string(max_age) + " s)");
   const JointVector goal = traj.q.back();
   const double v = std::max(traj.move_speed, 1e-3), a = std::max(traj.move_accel, 1e-3);
   Status s = sendScript(traj.cartesian ? movelScript(goal, a, v) : movejScript(goal, a, v));
   if (!s.ok) return s;
   const double timeout = opts.timeout > 0 ? opts.timeout : traj.duration() * 2 + 2.0;
   const auto start = std::chrono::steady_clock::now();
+  const std::string held = opts.holding ? "; vacuum kept on" : "";
   while (true) {
     std::this_thread::sleep_for(std::chrono::milliseconds(4));
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    RtState st;
-    double age;
-    const bool have = latest(st, age) && age < cfg_.state_timeout;
-    if (have && opts.monitor_vacuum && vacuumPressure() < opts.min_pressure) {
-      sendScript("  stopj(4.0)\n");
-      return Status::Fail("seal_lost", "vacuum switch opened during '" + traj.name +
-                                           "'; arm stopped (stopj) at " + formatJoints(st.q_actual));
+    RtState raw;
+    st = sample(&raw);
+    if (!st.plausible || !(st.age <= max_age)) {
+      const Status stop = stopArm(opts.holding);
+      return Status::Fail("state_lost", "robot state lost during '" + traj.name + "' (" +
+                                            (st.plausible ? std::to_string(st.age) + " s old" : st.why) +
+                                            "); " + (stop.ok ? "stopj sent" : "stopj could not be sent") +
+                                            held + ", last state " + formatJoints(st.q));
     }
-    if (have && (st.q_actual - goal).cwiseAbs().maxCoeff() < cfg_.joint_tolerance &&
-        st.qd_actual.cwiseAbs().maxCoeff() < 0.01)
+    const bool switch_closed = (raw.digital_inputs >> cfg_.vacuum_sensor_input) & 1u;
+    if (opts.monitor_vacuum && (switch_closed ? cfg_.vacuum_switch_pressure : 0.0) < opts.min_pressure) {
+      stopArm(opts.holding);
+      return Status::Fail("seal_lost", "vacuum switch opened during '" + traj.name +
+                                           "'; arm stopped (stopj) at " + formatJoints(st.q));
+    }
+    if ((st.q - goal).cwiseAbs().maxCoeff() < cfg_.joint_tolerance &&
+        raw.qd_actual.cwiseAbs().maxCoeff() < 0.01)
       return Status::Ok();
     if (el > timeout) {
-      sendScript("  stopj(4.0)\n");
+      stopArm(opts.holding);
       return Status::Fail("timeout", "'" + traj.name + "' did not reach its goal within " +
-                                         std::to_string(timeout) + " s" +
-                                         (have ? "" : " (no robot state)"));
+                                         std::to_string(timeout) + " s" + held);
     }
   }
 }
@@ -266,8 +345,8 @@ Status UrScriptBackend::setVacuum(bool on, const VacuumContext&) {
 
 double UrScriptBackend::vacuumPressure() {
   RtState s;
-  double age;
-  if (!latest(s, age) || age > cfg_.state_timeout) return 0.0;
+  const StateSample st = sample(&s);
+  if (!st.plausible || !(st.age <= cfg_.state_timeout)) return 0.0;
   return ((s.digital_inputs >> cfg_.vacuum_sensor_input) & 1u) ? cfg_.vacuum_switch_pressure : 0.0;
 }
 

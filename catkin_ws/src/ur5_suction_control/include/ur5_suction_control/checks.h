@@ -1,6 +1,7 @@
 // Singularity, collision and safety-envelope checks (ROS-free).
 #pragma once
 #include <memory>
+#include "ur5_suction_control/backend.h"
 #include "ur5_suction_control/robot_model.h"
 #include "ur5_suction_control/trajectory.h"
 #include "ur5_suction_control/ur_dh.h"
@@ -79,5 +80,15 @@ class SafetyEnvelope {
   SafetyConfig cfg_;
   JointVector vmax_;
 };
+
+// The cup axis (tool +z, pointing into the surface) must lie within max_tilt (rad) of
+// straight down, the table normal reversed: a cup pushed sideways or upwards drives the
+// arm against the table or the bag off it. approach_not_downward, or ok.
+Status checkApproachDirection(const Eigen::Vector3d& approach, double max_tilt);
+
+// The joint state is usable to plan or move from: the newest data was plausible
+// (implausible_state), it is at most max_age old (stale_state), and it is finite and
+// within the joint limits (implausible_state).
+Status checkJointState(const StateSample& s, const RobotModel& model, double max_age);
 
 }  // namespace ur5sc

@@ -27,6 +27,12 @@ struct PickConfig {
   // time the arm retreats and the next candidate is tried, up to this many contacts.
   // 1 = no retry (the behaviour before issue 7). YAML key pick.max_seal_attempts, optional.
   int max_seal_attempts = 1;
+  // Cup axis within this cone of straight down (rad; YAML pick.max_approach_tilt_deg,
+  // optional, 60 deg). Every sealed grasp of the committed experiment was within 45 deg.
+  double max_approach_tilt = 60.0 * M_PI / 180.0;
+  // Robot state older than this (s) is not planned or moved from, and a motion stops
+  // when its state gets older (YAML pick.max_state_age, optional).
+  double max_state_age = 0.25;
   Eigen::Vector3d place_position{0.0, -0.55, 0.35};
   Eigen::Quaterniond place_orientation{0.0, 1.0, 0.0, 0.0};  // (w, x, y, z)
   JointVector home_joints;
@@ -110,6 +116,8 @@ class PickSequencer {
                        double speed, Trajectory& out);
   Status finish(const std::string& name, Trajectory& tr);  // collision + envelope checks
   Status exec(Backend& b, const Trajectory& tr, ExecOptions opts);
+  Status currentState(Backend& b, JointVector& q) const;  // the state gate
+  void stopCarrying(Backend& b, const VacuumContext& ctx, Status& s);
 
   std::shared_ptr<const RobotModel> model_;
   ControllerConfig cfg_;

@@ -1,9 +1,12 @@
 // URScript backend for a real UR5 (CB3): motion and I/O as URScript programs sent to the
 // controller's secondary interface (port 30002), robot state read from the real-time
-// interface (port 30003). POSIX sockets, no ROS. Reconnects after a drop.
+// interface (port 30003). POSIX sockets, no ROS. Reconnects after a drop, with
+// exponential back-off while the link keeps failing. Implausible packets are rejected
+// and never become the state the planner sees.
 #pragma once
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <mutex>
 #include <thread>
@@ -37,8 +40,11 @@ struct UrScriptConfig {
   int vacuum_sensor_input = 0; // standard digital input of the vacuum switch
   double vacuum_switch_pressure = 40000.0;  // Pa reported while the switch is closed
   double joint_tolerance = 0.002;           // rad, arrival check
-  double reconnect_interval = 0.2;          // s
-  double state_timeout = 1.0;               // s without a packet = link down
+  double reconnect_interval = 0.1;          // s, first retry; doubles on each failure
+  double reconnect_max_interval = 5.0;      // s, back-off ceiling
+  double state_timeout = 1.0;               // s without a packet = link down (reconnect)
+  double max_state_age = 0.25;              // s, default bound for execute()
+  double max_abs_joint = 2.0 * M_PI + 0.05; // rad, UR5 hardware range (+-360 deg)
 };
 
 class UrScriptBackend : public Backend {
@@ -48,27 +54,37 @@ class UrScriptBackend : public Backend {
   // Waits until a state packet arrived (true) or timeout.
   bool waitForState(double timeout_s);
   JointVector jointPositions() override;
+  StateSample jointState() override;
   Status execute(const Trajectory& traj, const ExecOptions& opts) override;
   Status setVacuum(bool on, const VacuumContext& ctx) override;
   double vacuumPressure() override;
   void wait(double seconds) override;
   double now() override;
-  int reconnects() const { return reconnects_.load(); }
+  int reconnects() const { return reconnects_.load(); }        // state + script links
+  int rejectedPackets() const { return rejected_.load(); }
   Status sendScript(const std::string& body);  // wraps body in def ... end
   static std::string movejScript(const JointVector& q, double a, double v);
   static std::string movelScript(const JointVector& q, double a, double v);
 
  private:
   void rtLoop();
-  bool latest(RtState& s, double& age) const;
+  bool readPackets(int fd);  // until the link fails; true if it was good for a while
+  void accept(const RtState& s);
+  std::string implausible(const RtState& s) const;  // "" if s can be the arm's state
+  void reject(const std::string& why);
+  void sleepUnlessStopped(double seconds) const;
+  StateSample sample(RtState* raw) const;
+  Status stopArm(bool holding);
   UrScriptConfig cfg_;
   std::atomic<bool> stop_{false};
-  std::atomic<int> reconnects_{0};
+  std::atomic<int> reconnects_{0}, rejected_{0};
   std::thread rt_thread_;
   mutable std::mutex mu_;
   RtState state_;
   bool have_state_ = false;
   std::chrono::steady_clock::time_point state_time_;
+  std::string reject_why_;   // newest rejection; newer than state_time_ = state implausible
+  std::chrono::steady_clock::time_point reject_time_;
   int script_fd_ = -1;
   std::mutex script_mu_;
   std::atomic<int> rt_fd_{-1};
