@@ -60,6 +60,8 @@ pick:
   release_time: 0.5            # s vacuum off before leaving the place pose
   motion_timeout_factor: 1.5   # backend must finish a trajectory within factor*duration+1 s
   max_seal_attempts: 1         # seal feedback (issue 7): contacts per pick over the ranked grasps; 1 = no retry
+  max_approach_tilt_deg: 60.0  # cup axis within this cone of straight down (table normal); (0, 90]
+  max_state_age: 0.25          # s, robot state older than this is not planned or moved from; (0, 1]
   place_position: [0.0, -0.55, 0.35]     # m, above the bin centre
   place_quat_xyzw: [1.0, 0.0, 0.0, 0.0]  # tool +z pointing down
   home_joints: [2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0]  # TCP ~(0.40, 0, 0.40), tool down, elbow up

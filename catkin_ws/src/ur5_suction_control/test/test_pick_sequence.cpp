@@ -245,3 +245,203 @@ TEST(SealRetry, AttemptLimitAndDefaultNoRetry) {
   EXPECT_EQ(o.records[1].cause, "unreachable");
   EXPECT_FALSE(o.records[1].contact);
 }
+
+// ---- Approach direction against the table: the cup axis within a cone of straight down.
+namespace {
+Pose tilted(double x, double y, double z, double tilt_deg) {  // cup axis tilt_deg from straight down
+  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())) *
+                               Eigen::Quaterniond(Eigen::AngleAxisd(tilt_deg * M_PI / 180, Eigen::Vector3d::UnitY()));
+  return makePose(Eigen::Vector3d(x, y, z), q);
+}
+}  // namespace
+
+TEST(ApproachCone, CupPointingUpOrSidewaysIsRefusedBeforeAnyMotion) {
+  const std::vector<Pose> bad = {
+      makePose(Eigen::Vector3d(0.4, 0.2, 0.5), Eigen::Quaterniond(1, 0, 0, 0)),  // xyzw (0,0,0,1): cup up
+      tilted(0.4, 0.2, 0.5, 135.0),  // 45 deg above the horizontal
+      tilted(0.5, 0.0, 0.2, 90.0),   // horizontal
+      tilted(0.5, 0.0, 0.2, 61.0),   // just outside the 60 deg default
+  };
+  for (const Pose& g : bad) {
+    Rig r;
+    int trajectories = 0;
+    r.seq.on_trajectory = [&](const Trajectory&) { ++trajectories; };
+    const PickOutcome o = r.pick(g);
+    EXPECT_EQ(o.cause, "approach_not_downward") << o.detail;
+    EXPECT_EQ(o.failed_step, "grasp");
+    EXPECT_FALSE(o.moved);
+    EXPECT_EQ(trajectories, 0);
+    EXPECT_TRUE(r.states.empty());  // the sim never advanced: no motion, no vacuum
+    EXPECT_EQ(r.oracle_calls, 0);
+  }
+}
+
+TEST(ApproachCone, LimitIsConfigurableAndValidated) {
+  EXPECT_TRUE(checkApproachDirection(tilted(0, 0, 0, 44.0).linear().col(2), M_PI / 4).ok);
+  EXPECT_EQ(checkApproachDirection(tilted(0, 0, 0, 46.0).linear().col(2), M_PI / 4).cause,
+            "approach_not_downward");
+  Rig r;
+  r.cfg.pick.max_approach_tilt = 10.0 * M_PI / 180;
+  PickSequencer strict(r.m, r.cfg);
+  const Pose g = tilted(0.55, -0.1, 0.08, 20.0);  // the 20 deg bag the default picks
+  EXPECT_TRUE(r.seq.run({g}, r.sim).success);
+  Rig r2;
+  EXPECT_EQ(strict.run({g}, r2.sim).cause, "approach_not_downward");
+  for (double deg : {0.0, -5.0, 91.0, std::nan("")}) {
+    ControllerConfig c = config();
+    c.pick.max_approach_tilt = deg * M_PI / 180;
+    try {
+      validateConfig(c);
+      ADD_FAILURE() << deg << " deg accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("pick.max_approach_tilt_deg"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NEAR(config().pick.max_approach_tilt, 60.0 * M_PI / 180, 1e-12);  // from the YAML
+}
+
+// ---- State gate: no planning or motion from stale or implausible state.
+namespace {
+// The sim arm, with the state it reports and the failures of its motions scripted.
+class ScriptedSim : public SimBackend {
+ public:
+  using SimBackend::SimBackend;
+  double age = 0.0;
+  bool plausible = true;
+  JointVector offset = JointVector::Zero();
+  std::function<void(const std::string&)> after_move;  // may change the fields above
+  std::string fail_move, fail_cause;                   // this motion fails with this cause
+  std::vector<std::string> executed;
+  StateSample jointState() override {
+    StateSample s;
+    s.q = jointPositions() + offset;
+    s.age = age;
+    s.plausible = plausible;
+    s.why = plausible ? "" : "scripted";
+    return s;
+  }
+  Status execute(const Trajectory& t, const ExecOptions& o) override {
+    if (t.name == fail_move) return Status::Fail(fail_cause, "scripted");
+    executed.push_back(t.name);
+    const Status s = SimBackend::execute(t, o);
+    if (after_move) after_move(t.name);
+    return s;
+  }
+};
+struct GateRig {
+  ControllerConfig cfg = config();
+  PickSequencer seq{model(), cfg};
+  int oracle_calls = 0;
+  std::vector<bool> vacuum_cmds;
+  ScriptedSim sim{SimConfig(), config().pick.home_joints, [this](const VacuumContext&) {
+                    ++oracle_calls;
+                    OracleAnswer a;
+                    a.ok = a.sealed = a.success = true;
+                    a.vacuum_pressure = 52000.0;
+                    return a;
+                  }};
+  GateRig() {
+    seq.on_vacuum = [this](bool on) { vacuum_cmds.push_back(on); };
+  }
+  PickOutcome pick() { return seq.run({down(0.5, 0.05, 0.05)}, sim); }
+};
+}  // namespace
+
+TEST(StateGate, StaleOrImplausibleStateIsNotPlannedFrom) {
+  struct Case { double age; bool plausible; JointVector offset; std::string cause; };
+  JointVector elbow_out = JointVector::Zero();
+  elbow_out[2] = 4.0;  // the elbow's limit is pi
+  JointVector nan = JointVector::Zero();
+  nan[4] = std::nan("");
+  const std::vector<Case> cases = {
+      {0.3, true, JointVector::Zero(), "stale_state"},   // bound 0.25 s
+      {std::numeric_limits<double>::infinity(), true, JointVector::Zero(), "stale_state"},  // never had any
+      {0.0, false, JointVector::Zero(), "implausible_state"},
+      {0.0, true, elbow_out, "implausible_state"},
+      {0.0, true, nan, "implausible_state"},
+  };
+  for (const auto& c : cases) {
+    GateRig r;
+    r.sim.age = c.age;
+    r.sim.plausible = c.plausible;
+    r.sim.offset = c.offset;
+    const PickOutcome o = r.pick();
+    EXPECT_EQ(o.cause, c.cause) << o.detail;
+    EXPECT_EQ(o.failed_step, "state");
+    EXPECT_FALSE(o.moved);
+    EXPECT_TRUE(r.sim.executed.empty());
+    EXPECT_EQ(r.oracle_calls, 0);
+  }
+  GateRig fresh;
+  fresh.sim.age = 0.2;  // within the bound
+  EXPECT_TRUE(fresh.pick().success);
+}
+
+TEST(StateGate, EachMotionChecksTheStateFirst) {
+  // The state stops after the first motion: the approach is never sent.
+  GateRig r;
+  r.sim.after_move = [&](const std::string& name) {
+    if (name == "pre_grasp") r.sim.age = 0.5;
+  };
+  PickOutcome o = r.pick();
+  EXPECT_EQ(o.cause, "stale_state") << o.detail;
+  EXPECT_EQ(o.failed_step, "approach");
+  EXPECT_EQ(r.sim.executed, std::vector<std::string>{"pre_grasp"});
+  EXPECT_EQ(r.oracle_calls, 0);
+  // The arm is reported away from where the next motion starts: not sent either.
+  GateRig m;
+  m.sim.after_move = [&](const std::string& name) {
+    if (name == "pre_grasp") m.sim.offset[0] = 0.05;
+  };
+  o = m.pick();
+  EXPECT_EQ(o.cause, "state_mismatch") << o.detail;
+  EXPECT_EQ(m.sim.executed, std::vector<std::string>{"pre_grasp"});
+}
+
+TEST(StateGate, StateLostWhileCarryingKeepsTheVacuumOn) {
+  for (const std::string move : {"lift", "place"}) {
+    for (const std::string cause : {"state_lost", "timeout", "backend_error"}) {
+      GateRig r;
+      r.sim.fail_move = move;
+      r.sim.fail_cause = cause;
+      const PickOutcome o = r.pick();
+      EXPECT_EQ(o.cause, cause);
+      EXPECT_EQ(o.failed_step, move);
+      EXPECT_TRUE(r.sim.vacuumOn()) << move << " " << cause;  // the bag stays on the cup
+      ASSERT_FALSE(r.vacuum_cmds.empty());
+      EXPECT_TRUE(r.vacuum_cmds.back());
+      EXPECT_NE(o.detail.find("vacuum kept ON"), std::string::npos) << o.detail;
+    }
+  }
+  // A reported seal loss (nothing held) still releases, as before.
+  GateRig s;
+  s.sim.fail_move = "place";
+  s.sim.fail_cause = "seal_lost";
+  EXPECT_EQ(s.pick().cause, "seal_lost");
+  EXPECT_FALSE(s.sim.vacuumOn());
+}
+
+TEST(StateGate, StaleAtTheSealReleasesOnTheTableWithoutMoving) {
+  GateRig r;
+  r.sim.after_move = [&](const std::string& name) {
+    if (name == "approach") r.sim.age = 0.5;
+  };
+  const PickOutcome o = r.pick();
+  EXPECT_EQ(o.cause, "stale_state") << o.detail;
+  EXPECT_EQ(o.failed_step, "seal");
+  EXPECT_EQ(r.sim.executed, (std::vector<std::string>{"pre_grasp", "approach"}));  // no lift, no retreat
+  EXPECT_FALSE(r.sim.vacuumOn());  // the bag lies on the table: nothing is dropped
+}
+
+TEST(StateGate, MaxStateAgeIsValidated) {
+  for (double v : {0.0, -0.1, 1.5, std::nan("")}) {
+    ControllerConfig c = config();
+    c.pick.max_state_age = v;
+    try {
+      validateConfig(c);
+      ADD_FAILURE() << v << " accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("pick.max_state_age"), std::string::npos) << e.what();
+    }
+  }
+}

@@ -9,9 +9,11 @@
 #include <atomic>
 #include <mutex>
 #include <algorithm>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <thread>
+#include "test_common.h"
 #include "ur5_suction_control/urscript_backend.h"
 
 using namespace ur5sc;
@@ -33,16 +35,26 @@ int listenLocal(int& port) {
   return fd;
 }
 
+// Faults the fake can turn to: state stops (link open, silent), well-framed all-zero
+// joints, random bytes, or both links dropped and refused.
+enum class Fault { kNone, kSilent, kZeros, kGarbage, kDropAll };
+
 class FakeUr {
  public:
   std::atomic<bool> stop{false}, seal{true};
   std::atomic<int> drop_after_packets{-1};  // close the state link once after N packets
+  std::atomic<Fault> fault{Fault::kNone};
+  std::atomic<int> fault_at_move{-1};       // turn to `next_fault` when this motion (1-based) arrives
+  std::atomic<Fault> next_fault{Fault::kNone};
+  std::atomic<int> rt_accepts{0};
   std::mutex mu;
   JointVector q = JointVector::Zero(), target = JointVector::Zero();
   uint64_t outputs = 0;
-  std::vector<std::string> commands;
+  std::vector<std::string> commands;  // movej, movel, set_digital_out, stopj
+  std::vector<std::string> io;        // "0=True" per set_digital_out, in order
+  int moves = 0;
   int script_port = 0, rt_port = 0;
-  FakeUr() {
+  explicit FakeUr(const JointVector& q0 = JointVector::Zero()) : q(q0), target(q0) {
     sfd_ = listenLocal(script_port);
     rfd_ = listenLocal(rt_port);
     ts_ = std::thread([this] { scriptLoop(); });
@@ -58,11 +70,14 @@ class FakeUr {
     tr_.join();
   }
   std::vector<std::string> cmds() { std::lock_guard<std::mutex> l(mu); return commands; }
+  std::vector<std::string> ioLog() { std::lock_guard<std::mutex> l(mu); return io; }
+  bool vacuumOutputOn() { std::lock_guard<std::mutex> l(mu); return outputs & 1u; }
+  int count(const std::string& c) { const auto v = cmds(); return static_cast<int>(std::count(v.begin(), v.end(), c)); }
 
  private:
   void handle(const std::string& line) {
     static const std::regex mv(R"((movej|movel)\(\[([^\]]*)\], a=([0-9.e+-]+), v=([0-9.e+-]+)\))");
-    static const std::regex io(R"(set_digital_out\((\d+), (True|False)\))");
+    static const std::regex dout(R"(set_digital_out\((\d+), (True|False)\))");
     std::smatch m;
     std::lock_guard<std::mutex> l(mu);
     if (std::regex_search(line, m, mv)) {
@@ -71,10 +86,12 @@ class FakeUr {
       int i = 0;
       while (std::getline(ss, tok, ',') && i < 6) target[i++] = std::stod(tok);
       commands.push_back(m[1].str());
-    } else if (std::regex_search(line, m, io)) {
+      if (++moves == fault_at_move) fault = next_fault.load();
+    } else if (std::regex_search(line, m, dout)) {
       const int n = std::stoi(m[1].str());
       if (m[2].str() == "True") outputs |= (1u << n); else outputs &= ~(1u << n);
       commands.push_back("set_digital_out");
+      io.push_back(m[1].str() + "=" + m[2].str());
     } else if (line.find("stopj") != std::string::npos) {
       target = q;
       commands.push_back("stopj");
@@ -84,14 +101,17 @@ class FakeUr {
     while (!stop) {
       int c = accept(sfd_, nullptr, nullptr);
       if (c < 0) return;
+      timeval tv{0, 20000};
+      setsockopt(c, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
       std::string buf;
       char tmp[4096];
-      while (!stop) {
+      while (!stop && fault != Fault::kDropAll) {
         ssize_t n = recv(c, tmp, sizeof(tmp), 0);
+        if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) continue;
         if (n <= 0) break;
         buf.append(tmp, n);
         size_t p;
-        while ((p = buf.find('\n')) != std::string::npos) {
+        while ((p = buf.find('\n')) != std::string::npos && fault != Fault::kDropAll) {
           handle(buf.substr(0, p));
           buf.erase(0, p + 1);
         }
@@ -99,34 +119,45 @@ class FakeUr {
       close(c);
     }
   }
+  // One 8 ms step of the arm towards its target; the packet the fault makes of it.
+  std::vector<uint8_t> step(double& t, std::mt19937& rng) {
+    RtState s;
+    {
+      std::lock_guard<std::mutex> l(mu);
+      const JointVector d = target - q;
+      const double max_step = 3.0 * 0.008;  // 3 rad/s
+      const double mx = d.cwiseAbs().maxCoeff();
+      JointVector v = JointVector::Zero();
+      if (mx > 1e-12) {
+        const JointVector dq = mx > max_step ? JointVector(d * (max_step / mx)) : d;
+        q += dq;
+        v = dq / 0.008;
+      }
+      s.q_actual = q;
+      s.qd_actual = v;
+      s.digital_outputs = outputs;
+      s.digital_inputs = (seal && (outputs & 1u)) ? 1u : 0u;  // vacuum switch on DI0
+    }
+    s.time = (t += 0.008);
+    if (fault == Fault::kZeros) s.q_actual.setZero();
+    std::vector<uint8_t> pkt = encodeRtPacket(s);
+    if (fault == Fault::kGarbage)
+      for (auto& byte : pkt) byte = static_cast<uint8_t>(rng());
+    return pkt;
+  }
   void rtLoop() {
     int sent = 0;
+    std::mt19937 rng(7);
     while (!stop) {
       int c = accept(rfd_, nullptr, nullptr);
       if (c < 0) return;
+      ++rt_accepts;
       double t = 0;
-      while (!stop) {
-        RtState s;
-        {
-          std::lock_guard<std::mutex> l(mu);
-          const JointVector d = target - q;
-          const double step = 3.0 * 0.008;  // 3 rad/s
-          const double mx = d.cwiseAbs().maxCoeff();
-          JointVector v = JointVector::Zero();
-          if (mx > 1e-12) {
-            const JointVector dq = mx > step ? JointVector(d * (step / mx)) : d;
-            q += dq;
-            v = dq / 0.008;
-          }
-          s.q_actual = q;
-          s.qd_actual = v;
-          s.digital_outputs = outputs;
-          s.digital_inputs = (seal && (outputs & 1u)) ? 1u : 0u;  // vacuum switch on DI0
-        }
-        s.time = (t += 0.008);
-        const auto pkt = encodeRtPacket(s);
-        if (send(c, pkt.data(), pkt.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(pkt.size())) break;
-        if (++sent == drop_after_packets) {
+      while (!stop && fault != Fault::kDropAll) {
+        const auto pkt = step(t, rng);
+        const bool silent = fault == Fault::kSilent;
+        if (!silent && send(c, pkt.data(), pkt.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(pkt.size())) break;
+        if (!silent && ++sent == drop_after_packets) {
           drop_after_packets = -1;
           break;  // drop the link
         }
@@ -221,7 +252,7 @@ TEST(UrScript, MovesIoReconnectAndSealLoss) {
   EXPECT_EQ(cmds.back(), "stopj");
 }
 
-TEST(UrScript, UnreachableControllerTimesOut) {
+TEST(UrScript, NoStateNoCommand) {
   int port;
   int fd = listenLocal(port);  // accepts nothing useful: never sends state
   UrScriptConfig c;
@@ -233,6 +264,134 @@ TEST(UrScript, UnreachableControllerTimesOut) {
   ExecOptions o;
   o.timeout = 0.3;
   const Status s = ur.execute(move("j", JointVector::Zero(), JointVector::Constant(0.1), false), o);
-  EXPECT_EQ(s.cause, "timeout");
+  EXPECT_EQ(s.cause, "stale_state") << s.detail;  // refused before anything is sent
   close(fd);
+}
+
+// ---- Faults of the robot link: the backend and the pick sequence on top of it.
+namespace {
+UrScriptConfig configFor(const FakeUr& f) {
+  UrScriptConfig c;
+  c.host = "127.0.0.1";
+  c.script_port = f.script_port;
+  c.rt_port = f.rt_port;
+  c.reconnect_interval = 0.05;
+  return c;
+}
+JointVector home() { return ur5sc_test::config().pick.home_joints; }
+Pose graspPose() { return ur5sc_test::down(0.5, 0.05, 0.05); }
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+}  // namespace
+
+TEST(UrScriptFaults, StoppedStateSendsNoMotion) {
+  FakeUr fake(home());
+  UrScriptBackend ur(configFor(fake));
+  ASSERT_TRUE(ur.waitForState(2.0));
+  fake.fault = Fault::kSilent;  // the link stays open, no more packets
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  EXPECT_GT(ur.jointState().age, 0.3);
+  PickSequencer seq(ur5sc_test::model(), ur5sc_test::config());
+  const PickOutcome o = seq.run({graspPose()}, ur);
+  EXPECT_EQ(o.cause, "stale_state") << o.detail;
+  EXPECT_EQ(o.failed_step, "state");
+  EXPECT_FALSE(o.moved);
+  ExecOptions opt;
+  opt.timeout = 2.0;
+  opt.max_state_age = 0.25;
+  EXPECT_EQ(ur.execute(move("j", home(), home() + JointVector::Constant(0.1), false), opt).cause, "stale_state");
+  EXPECT_TRUE(fake.cmds().empty());  // not one motion or I/O command reached the arm
+}
+
+TEST(UrScriptFaults, AllZeroStateIsRejected) {
+  FakeUr fake(home());
+  UrScriptBackend ur(configFor(fake));
+  ASSERT_TRUE(ur.waitForState(2.0));
+  fake.fault = Fault::kZeros;  // well framed, fresh, and all six joints exactly 0
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  const StateSample st = ur.jointState();
+  EXPECT_FALSE(st.plausible);
+  EXPECT_NE(st.why.find("all-zero"), std::string::npos) << st.why;
+  EXPECT_GT(ur.rejectedPackets(), 5);
+  EXPECT_LT((ur.jointPositions() - home()).cwiseAbs().maxCoeff(), 1e-9);  // never shown as q = 0
+  PickSequencer seq(ur5sc_test::model(), ur5sc_test::config());
+  const PickOutcome o = seq.run({graspPose()}, ur);
+  EXPECT_EQ(o.cause, "implausible_state") << o.detail;
+  EXPECT_FALSE(o.moved);
+  EXPECT_TRUE(fake.cmds().empty());
+  fake.fault = Fault::kNone;  // real state again: accepted at once
+  EXPECT_TRUE(ur.waitForState(1.0));
+}
+
+TEST(UrScriptFaults, GarbageReconnectsWithBackOffAndRecovers) {
+  FakeUr fake(home());
+  UrScriptConfig c = configFor(fake);
+  c.reconnect_max_interval = 0.8;
+  UrScriptBackend ur(c);
+  ASSERT_TRUE(ur.waitForState(2.0));
+  const int before = ur.reconnects();
+  fake.fault = Fault::kGarbage;
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  // Retries after 0.05, 0.1, 0.2, 0.4, 0.8, 0.8 s: 5 or 6 in 2 s (a fixed 0.05 s: 40).
+  const int garbage_reconnects = ur.reconnects() - before;
+  EXPECT_GE(garbage_reconnects, 3);
+  EXPECT_LE(garbage_reconnects, 7);
+  EXPECT_FALSE(ur.jointState().plausible);
+  PickSequencer seq(ur5sc_test::model(), ur5sc_test::config());
+  const PickOutcome o = seq.run({graspPose()}, ur);
+  EXPECT_EQ(o.cause, "implausible_state") << o.detail;
+  EXPECT_TRUE(fake.cmds().empty());
+  fake.fault = Fault::kNone;
+  ASSERT_TRUE(ur.waitForState(2.0));  // the next retry (<= 0.8 s) finds good state
+  ExecOptions opt;
+  opt.timeout = 3.0;
+  const JointVector goal = home() + JointVector::Constant(0.1);
+  const Status s = ur.execute(move("j", home(), goal, false), opt);
+  EXPECT_TRUE(s.ok) << s.cause << " " << s.detail;
+}
+
+TEST(UrScriptFaults, StateStopsMidMoveStopsTheArm) {
+  FakeUr fake(home());
+  UrScriptBackend ur(configFor(fake));
+  ASSERT_TRUE(ur.waitForState(2.0));
+  fake.next_fault = Fault::kSilent;
+  fake.fault_at_move = 1;
+  ExecOptions opt;
+  opt.timeout = 5.0;
+  opt.max_state_age = 0.25;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Status s = ur.execute(move("j", home(), home() + JointVector::Constant(1.0), false), opt);
+  EXPECT_EQ(s.cause, "state_lost") << s.detail;
+  EXPECT_LT(seconds(t0), 1.0);  // stopped at the age bound, not at the 5 s timeout
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the fake reads the stop
+  EXPECT_EQ(fake.cmds(), (std::vector<std::string>{"movej", "stopj"}));
+  EXPECT_TRUE(fake.ioLog().empty());  // not carrying: no vacuum command
+}
+
+// The bag sealed and lifted; the state stops (or both links drop) as the move to the
+// bin starts. The arm stops with the vacuum on; it is never switched off.
+TEST(UrScriptFaults, StateLostMidCarryKeepsTheVacuumOn) {
+  for (const Fault f : {Fault::kSilent, Fault::kDropAll}) {
+    FakeUr fake(home());
+    UrScriptBackend ur(configFor(fake));
+    ASSERT_TRUE(ur.waitForState(2.0));
+    fake.next_fault = f;
+    fake.fault_at_move = 4;  // pre_grasp movej, approach movel, lift movel, place movej
+    PickSequencer seq(ur5sc_test::model(), ur5sc_test::config());
+    const PickOutcome o = seq.run({graspPose()}, ur);
+    EXPECT_EQ(o.cause, "state_lost") << o.detail;
+    EXPECT_EQ(o.failed_step, "place");
+    EXPECT_NE(o.detail.find("vacuum kept ON"), std::string::npos) << o.detail;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    EXPECT_TRUE(fake.vacuumOutputOn());
+    const auto io = fake.ioLog();
+    EXPECT_EQ(std::count(io.begin(), io.end(), "0=False"), 0);
+    EXPECT_EQ(fake.count("movej"), 2);
+    EXPECT_EQ(fake.count("movel"), 2);
+    if (f == Fault::kSilent) {  // the script link works: stopj, with the vacuum asserted again
+      EXPECT_EQ(io, (std::vector<std::string>{"0=True", "0=True"}));
+      EXPECT_EQ(fake.cmds().back(), "stopj");
+    }
+  }
 }
