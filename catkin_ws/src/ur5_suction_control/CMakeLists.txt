@@ -64,6 +64,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_pick_sequence ${PROJECT_NAME}_core)
   catkin_add_gtest(test_urscript test/test_urscript.cpp test/gtest_main.cpp)
   target_link_libraries(test_urscript ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_readme_parameters test/test_readme_parameters.cpp test/gtest_main.cpp)
+  target_compile_definitions(test_readme_parameters PRIVATE UR5SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Our URDF->KDL conversion against Debian's kdl_parser (which links roscpp: test only).
   catkin_add_gtest(test_kdl_parser_equivalence test/test_kdl_parser_equivalence.cpp test/gtest_main.cpp)
   target_include_directories(test_kdl_parser_equivalence PRIVATE ${kdl_parser_INCLUDE_DIRS})

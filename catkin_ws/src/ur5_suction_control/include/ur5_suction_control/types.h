@@ -11,8 +11,9 @@ using JointVector = Eigen::Matrix<double, kDof, 1>;
 using Pose = Eigen::Isometry3d;
 
 // Outcome of a check or a step: ok, or a named cause + human-readable detail.
-// Causes used: invalid_input, outside_workspace, below_table, unreachable, singular,
-// collision, discontinuity, speed_limit, no_seal, timeout, seal_lost, backend_error.
+// Causes used: invalid_input, approach_not_downward, outside_workspace, below_table,
+// unreachable, singular, collision, discontinuity, speed_limit, no_seal, timeout,
+// seal_lost, stale_state, implausible_state, state_mismatch, state_lost, backend_error.
 struct Status {
   bool ok = true;
   std::string cause;

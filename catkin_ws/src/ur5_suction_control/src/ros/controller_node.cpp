@@ -81,6 +81,7 @@ class ControllerNode {
       uc.rt_port = ur_rt_port_;
       uc.vacuum_output = ur_vacuum_output_;
       uc.vacuum_sensor_input = ur_vacuum_input_;
+      uc.max_state_age = cfg_.pick.max_state_age;
       auto ur = std::make_unique<UrScriptBackend>(uc);
       if (!ur->waitForState(5.0))
         badParam("robot_host", "unreachable: no real-time state from " + ur_host_ + ":" +
@@ -107,6 +108,15 @@ class ControllerNode {
       cfg_ = loadControllerConfig(config_path_);
     } catch (const std::exception& e) {
       badParam("config_path", std::string("(") + config_path_ + "): " + e.what());
+    }
+    // Safety bounds: node parameters override the config, validated with it in one place.
+    cfg_.pick.max_approach_tilt =
+        param<double>(pnh, "max_approach_tilt_deg", cfg_.pick.max_approach_tilt * 180.0 / M_PI) * M_PI / 180.0;
+    cfg_.pick.max_state_age = param<double>(pnh, "max_state_age", cfg_.pick.max_state_age);
+    try {
+      validateConfig(cfg_);
+    } catch (const std::exception& e) {
+      badParam("max_approach_tilt_deg / ~max_state_age", e.what());
     }
     backend_name_ = param<std::string>(pnh, "backend", "sim");
     if (backend_name_ != "sim" && backend_name_ != "urscript")
@@ -191,8 +201,15 @@ class ControllerNode {
   void onTimer() {
     if (busy_) return;  // the sim callback publishes while a pick runs
     if (backend_name_ == "urscript") {
-      const JointVector q = backend_->jointPositions();
-      setDisplayed(q, backend_->vacuumPressure(), false);
+      // Stale or rejected state is not published as the arm's joints.
+      const StateSample st = backend_->jointState();
+      const Status ok = checkJointState(st, *model_, cfg_.pick.max_state_age);
+      if (!ok.ok) {
+        ROS_WARN_THROTTLE(2.0, "controller_node: not publishing joint_states: %s: %s", ok.cause.c_str(),
+                          ok.detail.c_str());
+        return;
+      }
+      setDisplayed(st.q, backend_->vacuumPressure(), false);
     }
     publishState();
   }
