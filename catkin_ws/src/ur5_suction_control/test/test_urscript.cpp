@@ -335,6 +335,7 @@ TEST(UrScriptFaults, GarbageReconnectsWithBackOffAndRecovers) {
   std::this_thread::sleep_for(std::chrono::milliseconds(2000));
   // Retries after 0.05, 0.1, 0.2, 0.4, 0.8, 0.8 s: 5 or 6 in 2 s (a fixed 0.05 s: 40).
   const int garbage_reconnects = ur.reconnects() - before;
+  RecordProperty("garbage_reconnects_in_2s", garbage_reconnects);
   EXPECT_GE(garbage_reconnects, 3);
   EXPECT_LE(garbage_reconnects, 7);
   EXPECT_FALSE(ur.jointState().plausible);
@@ -363,7 +364,9 @@ TEST(UrScriptFaults, StateStopsMidMoveStopsTheArm) {
   const auto t0 = std::chrono::steady_clock::now();
   const Status s = ur.execute(move("j", home(), home() + JointVector::Constant(1.0), false), opt);
   EXPECT_EQ(s.cause, "state_lost") << s.detail;
-  EXPECT_LT(seconds(t0), 1.0);  // stopped at the age bound, not at the 5 s timeout
+  const double stop_after = seconds(t0);
+  RecordProperty("state_lost_after_ms", static_cast<int>(stop_after * 1000));
+  EXPECT_LT(stop_after, 1.0);  // stopped at the age bound, not at the 5 s timeout
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the fake reads the stop
   EXPECT_EQ(fake.cmds(), (std::vector<std::string>{"movej", "stopj"}));
   EXPECT_TRUE(fake.ioLog().empty());  // not carrying: no vacuum command
