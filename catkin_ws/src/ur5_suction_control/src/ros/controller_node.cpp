@@ -37,10 +37,14 @@ T param(ros::NodeHandle& pnh, const std::string& name, const T& def) {
   return v;
 }
 
-[[noreturn]] void badParam(const std::string& name, const std::string& why) {
-  ROS_FATAL("controller_node: parameter ~%s %s", name.c_str(), why.c_str());
+[[noreturn]] void fatal(const std::string& what) {
+  ROS_FATAL("controller_node: %s", what.c_str());
   ros::shutdown();
   std::exit(1);
+}
+
+[[noreturn]] void badParam(const std::string& name, const std::string& why) {
+  fatal("parameter ~" + name + " " + why);
 }
 
 class ControllerNode {
@@ -116,7 +120,7 @@ class ControllerNode {
     try {
       validateConfig(cfg_);
     } catch (const std::exception& e) {
-      badParam("max_approach_tilt_deg / ~max_state_age", e.what());
+      fatal(std::string(e.what()) + " (~max_approach_tilt_deg and ~max_state_age override these pick.* keys)");
     }
     backend_name_ = param<std::string>(pnh, "backend", "sim");
     if (backend_name_ != "sim" && backend_name_ != "urscript")
