@@ -10,9 +10,9 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>bag_msgs</exec_depend>
+  <exec_depend>bag_sim</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
   <!-- torch, tqdm, matplotlib come from the project venv (docker/requirements.txt) -->
   <test_depend>rostest</test_depend>
-  <test_depend>bag_sim</test_depend>
 </package>

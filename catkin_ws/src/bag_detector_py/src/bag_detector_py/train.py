@@ -187,7 +187,7 @@ def main(argv=None):
           % (a.width, count_parameters(model), a.input_size, device))
     rng = np.random.default_rng(a.seed + 1000 * start_epoch)
     aug = AugmentConfig()
-    from bag_detector_py.progress import progress
+    from bag_sim.progress import progress
     t0 = time.time()
     prior_time = history[-1]["time_s"] if history else 0.0
     epoch = start_epoch

@@ -24,7 +24,7 @@ from bag_sim.judge import MODELS, SEAL_CAUSES, judge
 from bag_sim.scene import build_scene
 
 from .grid import BEYOND_METHODS, PAPER_METHODS, scene_spec
-from tqdm import tqdm
+from bag_sim.progress import progress
 from .session import FUSION_FRAMES
 
 CLI_ARGS = {
@@ -96,7 +96,7 @@ def build_cache(trials, path, strategies=None, cli=None, detector=None):
         detector = detector or default_detector()
         cam = d435(848, 480)
         with tempfile.TemporaryDirectory(prefix="offline_") as tmp, open(path, "a") as f:
-            for trial in tqdm(todo, desc="perception", unit="scene", mininterval=10.0):
+            for trial in progress(todo, desc="perception", unit="scene"):
                 row = dict(trial.as_dict(), scene_id=trial.scene_id,
                            perception=perceive_trial(trial, strategies, cli, detector, cam, tmp))
                 f.write(json.dumps(row) + "\n")

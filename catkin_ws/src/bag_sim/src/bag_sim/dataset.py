@@ -104,8 +104,8 @@ def make_dataset(out, count, seed=0, width=424, height=240, class_name="bag", mi
     index = []
     it = range(start, start + count)
     if progress:
-        from tqdm import tqdm
-        it = tqdm(it, desc="bag_sim dataset", unit="img")
+        from .progress import progress
+        it = progress(it, desc="bag_sim dataset", unit="img")
     for i in it:
         spec, rng = image_spec(seed, i)
         scene = build_scene(spec)

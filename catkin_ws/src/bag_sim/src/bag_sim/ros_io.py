@@ -155,8 +155,8 @@ def write_rosbag(path, scenes, cam, frames_per_scene=5, rate=15.0, t0=1000.0, se
     total = len(scenes) * frames_per_scene
     bar = None
     if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=total, desc="bag_sim rosbag", unit="frame")
+        from .progress import progress
+        bar = progress(total=total, desc="bag_sim rosbag", unit="frame")
     t = float(t0)
     with rosbag.Bag(path, "w") as bag:
         tfm = tf_static_msg(cam, t)

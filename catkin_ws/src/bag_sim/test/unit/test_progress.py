@@ -1,8 +1,8 @@
 """progress(): tqdm on a terminal, plain periodic lines (no carriage returns) elsewhere."""
 import io
 
-from bag_detector_py import progress as progress_mod
-from bag_detector_py.progress import progress
+from bag_sim import progress as progress_mod
+from bag_sim.progress import progress
 
 
 class FakeTerminal(io.StringIO):
