@@ -6,7 +6,7 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 from .grid import SHORT, SIZES, TILTS_DEG
-from .paper import COLUMNS, TABLE2
+from .paper import COLUMNS, TABLE2, paper_rate_by_size
 from .stats import rate_text, wilson_interval
 
 FIELDS = ["strategy", "size", "orientation_deg", "tilt_deg", "random", "seed", "repeat", "scene_id",
@@ -150,6 +150,10 @@ def fig11(rows, path):
             err_hi.append(max(0.0, 100 * (hi - p)))
         x = np.arange(len(strategies)) + (i - 0.5) * width
         ax.bar(x, rates, width, yerr=[err_lo, err_hi], capsize=3, label=f"{size} bag")
+        paper = [(xi, paper_rate_by_size(s, size)) for xi, s in zip(x, strategies) if s in TABLE2]
+        if paper:
+            ax.scatter(*zip(*paper), marker="D", color="black", zorder=3, s=18,
+                       label="the paper (real robot)" if i == 0 else None)
     ax.set_xticks(np.arange(len(strategies)))
     ax.set_xticklabels([SHORT.get(s, s) for s in strategies])
     ax.set_ylabel("success rate (%)")
