@@ -119,3 +119,10 @@ def test_both_models_tables_and_agreement():
     assert [r["success"] for r in as_model(rows, "lip")] == [False, True]
     text = agreement_markdown(rows)
     assert "| NE | 2 | 50.0 | 1 (no_seal 1) | 0 (–) |" in text
+
+
+def test_paper_rates_by_size_pool_the_table_as_fig11():
+    from bag_experiment.paper import paper_rate_by_size
+    # YG small: 75, 100, 91.7, 91.6 % of 12 and 80 % of 10 -> 9 + 12 + 11 + 11 + 8 = 51 of 58
+    assert paper_rate_by_size("yolo_box", "small") == pytest.approx(100.0 * 51 / 58, abs=0.05)
+    assert paper_rate_by_size("ascc", "small") < paper_rate_by_size("ascc", "big")

@@ -155,3 +155,19 @@ def test_no_success_rate_target_in_the_physics_code():
     paper_numbers = re.compile(r"\b(85\.2|80\.1|91\.7|83\.3|66\.7|58\.3)\b|TABLE2|success_target")
     for path in SRC.glob("*.py"):
         assert not paper_numbers.search(path.read_text()), path.name
+
+
+def test_a_push_near_the_curved_end_of_a_small_bag_slips_it_but_not_at_the_centre():
+    from bag_sim.oracle import _push_off
+    P = load_physics()
+    scene = make_scene(2, size="small", tilt_deg=0, support="table")
+    bag = scene.bags[0]
+    x0 = bag.mesh.body_box[0]
+    xc, yc = body_center_local(bag.mesh)
+    weight = bag.mesh.mass * P["hold"]["gravity"]
+    ok = {}
+    for name, lx in (("centre", xc), ("end", x0 + 0.015)):
+        p, n = bag_surface_point(scene, 0, (lx, yc))
+        ok[name] = _push_off(scene, bag, p, -n, 6.0, weight, P, 25.0)
+    assert ok["centre"][0]
+    assert not ok["end"][0] and "slides the bag" in ok["end"][1]
