@@ -57,7 +57,7 @@ demo: build
 # The paper's 464-trial protocol through the nodes; QUICK=1 for a reduced grid, REPEAT=N.
 REPEAT ?= 1
 SEED ?= 0
-# Then (not with QUICK) issue 7's multi-bag run: 50 tables of 2-4 bags cleared one by one.
+# Then (not with QUICK) the multi-bag run: 50 tables of 2-4 bags cleared one by one.
 experiment: build
 	$(ENV) rosrun bag_experiment run_session experiment --repeat $(REPEAT) --seed $(SEED) \
 	  --out $(REPO)/results/experiment$(if $(QUICK),_quick) $(if $(QUICK),--quick)

@@ -1,4 +1,4 @@
-# One grasp candidate tried within a pick by ur5_suction_control (issue 7 seal feedback):
+# One grasp candidate tried within a pick by ur5_suction_control (seal feedback):
 # planned only (a planning failure: contact = false) or executed up to where it ended.
 int32 grasp_index                  # index into the request's ranked grasps
 geometry_msgs/PoseStamped grasp_pose   # that grasp in base_link

@@ -1,4 +1,4 @@
-# Why bag_perception's seal_aware strategy scored one candidate as it did (issue 7).
+# Why bag_perception's seal_aware strategy scored one candidate as it did.
 # Same order as the GraspCandidates published beside it. SI units (m, rad).
 bool valid                  # every hard check passed
 string reasons              # "valid: ..." with the numbers, or "rejected: <check>: ..." per failed check

@@ -102,7 +102,7 @@ def main():
     if sa:
         worst = max(sa, key=lambda r: r["total_median_ms"] / ne[r["pcd"]])
         x = worst["total_median_ms"] / ne[worst["pcd"]]
-        lines += ["", f"Goal (issue 7) at 848x480: seal_aware (keep 1.0) within 2x of normal_error's per-frame time -> "
+        lines += ["", f"Goal at 848x480: seal_aware (keep 1.0) within 2x of normal_error's per-frame time -> "
                       f"worst {x:.2f}x on {worst['cloud']} ({'met' if x <= 2.0 else 'NOT met'})."]
     at_848 = [r for r in rows if r["resolution"] == "848x480"]
     worst_ms = max(r["total_median_ms"] for r in at_848)

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Offline check of seal_aware on the experiment's scenes (issue 7), without ROS.
+"""Offline check of seal_aware on the experiment's scenes, without ROS.
 
 Not the experiment (that is `make experiment`, through the real nodes). For each scene
 of `make experiment`'s grid (repeat 0 unless --repeat) it renders the D435 frame(s) with
@@ -29,13 +29,12 @@ for pkg in ("bag_sim", "bag_experiment"):
         __import__(pkg)
     except ImportError:  # source checkout without the devel space
         sys.path.insert(0, os.path.join(HERE, "../..", pkg, "src"))
-from bag_experiment.grid import paper_grid, scene_spec  # noqa: E402
+from bag_experiment.grid import check_purpose, paper_grid, scene_spec  # noqa: E402
 from bag_sim.camera import d435, render  # noqa: E402
 from bag_sim.io import write_pcd  # noqa: E402
-from bag_sim.oracle import check_grasp  # noqa: E402
+from bag_sim.judge import SEAL_CAUSES, judge  # noqa: E402
 from bag_sim.scene import build_scene  # noqa: E402
 
-SEAL_CAUSES = {"edge", "seam", "port", "no_seal", "push_off", "no_contact"}  # no vacuum: feedback retries
 
 
 def perceive(cli, paths, overrides):
@@ -56,7 +55,7 @@ def pick(scene, cam, out, attempts, seed):
     for k, (c, terms) in enumerate(list(zip(out["candidates"], out["seal_aware"]))[:attempts]):
         p = R @ np.array(c["position"]) + t
         n = R @ np.array(c["normal"])
-        result = check_grasp(scene, p, -n, push_depth=0.01, rng=seed * 10 + k)
+        result = judge(scene, p, -n, push_depth=0.01, seed=(seed, k)).ring
         checks.append((terms, result))
         if result.cause not in SEAL_CAUSES:
             break
@@ -77,7 +76,8 @@ def main():
     ap.add_argument("--out", help="one JSON line per scene")
     a = ap.parse_args()
     cam = d435(848, 480)
-    trials = [t for t in paper_grid(0, a.repeat) if a.size in ("all", t.size) and (not a.random_only or t.random)
+    # dev seeds only: this is a tuning tool, and tuning never sees the report scenes
+    trials = [t for t in check_purpose(paper_grid(0, a.repeat), "dev") if a.size in ("all", t.size) and (not a.random_only or t.random)
               and (a.tilt is None or (not t.random and t.tilt_deg == a.tilt))][:: a.every]
     tmp = tempfile.mkdtemp(prefix="seal_check_")
     log = open(a.out, "w") if a.out else None

@@ -1,4 +1,4 @@
-// Depth fusion (issue 7): per-pixel median / mean over organized frames, with known answers.
+// Depth fusion: per-pixel median / mean over organized frames, with known answers.
 #include <cmath>
 #include <limits>
 #include <random>

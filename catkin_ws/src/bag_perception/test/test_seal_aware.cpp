@@ -1,4 +1,4 @@
-// seal_aware (issue 7) on constructed clouds with known answers: the distance transform,
+// seal_aware on constructed clouds with known answers: the distance transform,
 // the graspable area from the outline, the rim projection (planarity on a cylinder,
 // coverage, holes), port / seam rejection, the detector box, support removal, and the
 // strategy on a ray-cast table scene through the normal pipeline.

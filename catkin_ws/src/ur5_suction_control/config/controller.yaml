@@ -59,7 +59,7 @@ pick:
   seal_timeout: 1.0            # s to wait for the seal
   release_time: 0.5            # s vacuum off before leaving the place pose
   motion_timeout_factor: 1.5   # backend must finish a trajectory within factor*duration+1 s
-  max_seal_attempts: 1         # seal feedback (issue 7): contacts per pick over the ranked grasps; 1 = no retry
+  max_seal_attempts: 1         # seal feedback: contacts per pick over the ranked grasps; 1 = no retry
   max_approach_tilt_deg: 60.0  # cup axis within this cone of straight down (table normal); (0, 90]
   max_state_age: 0.25          # s, robot state older than this is not planned or moved from; (0, 1]
   place_position: [0.0, -0.55, 0.35]     # m, above the bin centre

@@ -113,7 +113,7 @@ ControllerConfig loadControllerConfig(const std::string& yaml_path) {
   c.pick.seal_timeout = num(pk, "seal_timeout", "pick.");
   c.pick.release_time = num(pk, "release_time", "pick.");
   c.pick.motion_timeout_factor = num(pk, "motion_timeout_factor", "pick.");
-  if (pk["max_seal_attempts"]) {  // optional (issue 7); absent = 1, no retry
+  if (pk["max_seal_attempts"]) {  // optional; absent = 1, no retry
     const double v = num(pk, "max_seal_attempts", "pick.");
     if (v != std::floor(v) || v < 1 || v > 100)
       throw std::runtime_error("config: 'pick.max_seal_attempts' must be an integer in [1, 100]");

@@ -167,7 +167,7 @@ class ControllerSimTest(unittest.TestCase):
             return res, list(type(self).oracle_calls), list(type(self).js)
 
     def test_f_seal_feedback_retries_the_next_candidate(self):
-        # Issue 7: the first candidate's seal fails in the oracle (edge), the second seals.
+        # The first candidate's seal fails in the oracle (edge), the second seals.
         first, second = pose("base_link", 0.50, 0.25, 0.05), pose("base_link", 0.50, 0.05, 0.05)
         res, calls, js = self.ranked([first, second], 3)
         self.assertTrue(res.result.success, res.result.cause + ": " + res.result.detail)

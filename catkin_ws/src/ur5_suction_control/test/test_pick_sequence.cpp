@@ -174,7 +174,7 @@ TEST(Config, BadValueIsRefusedNamingTheKey) {
   EXPECT_THROW(loadControllerConfig("/nonexistent.yaml"), std::runtime_error);
 }
 
-// Seal feedback (issue 7): the oracle refuses a seal at y > 0.2 (an edge), seals elsewhere.
+// Seal feedback: the oracle refuses a seal at y > 0.2 (an edge), seals elsewhere.
 namespace {
 OracleAnswer edgeRule(const VacuumContext& c) {
   OracleAnswer a;

@@ -10,7 +10,7 @@ from pathlib import Path
 
 STRATEGY_NODES = {"yolo_box": "grasp_yg", "normal_error": "grasp_ne", "z_error": "grasp_ze", "ascc": "grasp_ascc",
                   "seal_aware": "grasp_sa", "seal_aware_fused": "grasp_sa_fused"}
-# Beyond the paper (issue 7): seal_aware reads every above-table voxel (keep 1.0), once
+# Beyond the paper: seal_aware reads every above-table voxel (keep 1.0), once
 # from single frames and once from FUSION_FRAMES fused frames, through Preprocess nodelets of its own.
 FUSION_FRAMES = 5
 BEYOND_PREPROCESS = {"seal_aware": ("preprocess_all", []),

@@ -1,4 +1,4 @@
-// Depth fusion (issue 7): the last N organized clouds of a static view fused pixel by
+// Depth fusion: the last N organized clouds of a static view fused pixel by
 // pixel before preprocessing, to beat down the D435's per-frame depth noise.
 #pragma once
 

@@ -1,4 +1,4 @@
-// seal_aware (issue 7, beyond the paper): candidates whose whole cup footprint lies on the
+// seal_aware (beyond the paper): candidates whose whole cup footprint lies on the
 // bag's body, scored by the predicted seal (the cup rim projected onto the observed
 // surface), the predicted hold (moment arm to the centre of mass) and the approach angle,
 // with the ports and seam flange rejected by geometry (and a detector box when present).

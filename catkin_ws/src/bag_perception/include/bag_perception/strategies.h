@@ -13,7 +13,7 @@ namespace bag_perception {
 enum class Strategy { kNormalError, kZError, kAscc, kYoloBox, kSealAware };
 
 // Names as used by the `strategy` parameter: normal_error | z_error | ascc | yolo_box |
-// seal_aware (issue 7, seal_aware.h).
+// seal_aware (seal_aware.h).
 bool parseStrategy(const std::string& name, Strategy* strategy);
 std::string toString(Strategy strategy);
 

@@ -1,6 +1,6 @@
 // bag_perception/Grasp: one of the paper's strategies on the preprocessed bag cloud
 // (normal_error, z_error, ascc) or on the organized cloud and a detector box
-// (yolo_box), or seal_aware (issue 7: bag cloud, optionally with the detector's box);
+// (yolo_box), or seal_aware (bag cloud, optionally with the detector's box);
 // publishes ranked candidates and the best tool pose in target_frame.
 #include <deque>
 #include <memory>

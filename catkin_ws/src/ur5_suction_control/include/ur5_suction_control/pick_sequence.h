@@ -23,9 +23,9 @@ struct PickConfig {
   double seal_timeout = 1.0;
   double release_time = 0.5;
   double motion_timeout_factor = 1.5;
-  // Seal feedback (issue 7): contacts allowed per pick. When the seal is not formed in
+  // Seal feedback: contacts allowed per pick. When the seal is not formed in
   // time the arm retreats and the next candidate is tried, up to this many contacts.
-  // 1 = no retry (the behaviour before issue 7). YAML key pick.max_seal_attempts, optional.
+  // 1 = no retry. YAML key pick.max_seal_attempts, optional.
   int max_seal_attempts = 1;
   // Cup axis within this cone of straight down (rad; YAML pick.max_approach_tilt_deg,
   // optional, 60 deg). Every sealed grasp of the committed experiment was within 45 deg.

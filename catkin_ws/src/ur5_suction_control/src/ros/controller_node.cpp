@@ -135,7 +135,7 @@ class ControllerNode {
     oracle_timeout_ = param<double>(pnh, "oracle_timeout", 5.0);
     if (!(oracle_timeout_ > 0.0)) badParam("oracle_timeout", "must be > 0 s");
     scene_id_ = param<std::string>(pnh, "scene_id", "");
-    // Seal feedback (issue 7): contacts per pick; default = config pick.max_seal_attempts (1).
+    // Seal feedback: contacts per pick; default = config pick.max_seal_attempts (1).
     max_seal_attempts_ = param<int>(pnh, "max_seal_attempts", cfg_.pick.max_seal_attempts);
     if (max_seal_attempts_ < 1 || max_seal_attempts_ > 100) badParam("max_seal_attempts", "must be in [1, 100]");
     std::vector<double> q0;
