@@ -64,24 +64,75 @@ class Session:
         self.strategies, self.time_scale = strategies, time_scale
         self.procs = []
 
-    def _spawn(self, name, argv):
-        log = open(self.log_dir / f"{name}.log", "w")
+    def _spawn(self, name, argv, mode="w"):
+        log = open(self.log_dir / f"{name}.log", mode)
         proc = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         self.procs.append((name, proc, log))
         return proc
 
-    def start(self):
-        port = free_port()
-        os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
+    def start(self, own_master=True):
+        """own_master: start roscore on a free port (False: use $ROS_MASTER_URI's, as in a rostest)."""
         os.environ["ROS_HOME"] = str(self.log_dir)
         # Python nodes run `env python3`: the interpreter running this (the venv, which
         # sees Debian's rospy through --system-site-packages) must come first on PATH.
         os.environ["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), "/usr/bin", os.environ["PATH"]])
-        self._spawn("roscore", ["roscore", "-p", str(port)])
-        self._wait_for_master()
+        if own_master:
+            port = free_port()
+            os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
+            self._spawn("roscore", ["roscore", "-p", str(port)])
+            self._wait_for_master()
         for name, argv in session_commands(self.strategies, self.time_scale):
             self._spawn(name, argv)
         return self
+
+    # -- faults: kill one node, restart it with the same rosrun line ---------------
+    def _entry(self, name):
+        for i, (n, proc, log) in enumerate(self.procs):
+            if n == name:
+                return i, proc, log
+        raise KeyError(f"no session node {name!r}; nodes: {[n for n, _, _ in self.procs]}")
+
+    def kill(self, name, sig=signal.SIGKILL):
+        """Sends `sig` to the process group of session node `name` and reaps it (bounded)."""
+        _, proc, _ = self._entry(name)
+        if proc.poll() is None:
+            os.killpg(proc.pid, sig)
+        try:
+            proc.wait(timeout=10.0)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=5.0)
+
+    def nodelets_of(self, manager):
+        """Session nodes that load a nodelet into `manager`, in start order."""
+        return [name for name, argv in session_commands(self.strategies, self.time_scale)
+                if argv[:4] == ["rosrun", "nodelet", "nodelet", "load"] and argv[5] == manager]
+
+    def restart(self, name, manager_ready=None):
+        """Starts session node `name` again with its rosrun line (log appended). A nodelet
+        manager gets its nodelets loaded anew once `manager_ready()` (if given) is true; a
+        loader still running from before is stopped first. Returns the names started."""
+        argv = dict(session_commands(self.strategies, self.time_scale))[name]
+        started = [name]
+        self._replace(name, argv)
+        nodelets = self.nodelets_of(name)
+        if nodelets and manager_ready is not None and not manager_ready():
+            raise RuntimeError(f"restarted nodelet manager {name} did not come up; see {self.log_dir / (name + '.log')}")
+        for nodelet in nodelets:
+            self.kill(nodelet, signal.SIGINT)
+            self._replace(nodelet, dict(session_commands(self.strategies, self.time_scale))[nodelet])
+            started.append(nodelet)
+        return started
+
+    def _replace(self, name, argv):
+        i, proc, log = self._entry(name)
+        if proc.poll() is None:
+            raise RuntimeError(f"session node {name} is still running; kill it first")
+        log.close()
+        del self.procs[i]
+        proc = self._spawn(name, argv, mode="a")
+        self.procs.insert(i, self.procs.pop())
+        return proc
 
     def _wait_for_master(self, timeout=30.0):
         import rosgraph

@@ -1,0 +1,113 @@
+"""Fault-run core without a ROS master: schedule, cause naming, row accounting, report."""
+import pytest
+
+from bag_experiment.faults import (FAULT_FIELDS, Fault, account, fault_report, fault_schedule, fault_windows,
+                                   name_cause, read_rows, required_nodes, write_rows)
+from bag_experiment.grid import BEYOND_METHODS, PAPER_METHODS, check_purpose, purpose_base, quick_grid
+from bag_experiment.session import Session, session_commands
+
+METHODS = dict(PAPER_METHODS, **BEYOND_METHODS)
+
+
+def test_schedule_spreads_one_fault_per_node_inside_the_grid():
+    schedule = fault_schedule(12, down_s=15.0, delays=[0.0, 0.0, 2.0])
+    assert schedule == [Fault("perception_manager", 3, 0.0, 15.0), Fault("detector", 6, 0.0, 15.0),
+                        Fault("oracle", 9, 2.0, 15.0)]
+    assert fault_schedule(7, nodes=("oracle",)) == [Fault("oracle", 4, 0.0, 15.0)]
+
+
+def test_schedule_refuses_short_grids_and_unknown_nodes():
+    with pytest.raises(ValueError, match="needs >= 7 trials, got 6"):
+        fault_schedule(6)
+    with pytest.raises(ValueError, match="controller"):
+        fault_schedule(12, nodes=("controller",))
+
+
+def test_fault_run_grid_uses_dev_seeds():
+    trials = check_purpose(quick_grid(purpose_base("dev")), "dev")
+    assert len(trials) == 12 and trials[0].seed == 0
+    with pytest.raises(ValueError, match="outside the report seed range"):
+        check_purpose(trials, "report")
+
+
+def test_required_nodes_follow_the_session():
+    assert required_nodes("yolo_box") == {"perception_manager", "preprocess", "grasp_yg", "detector"}
+    assert required_nodes("seal_aware_fused") == {"perception_manager", "preprocess_fused", "grasp_sa_fused"}
+    names = {name for name, _ in session_commands(list({s for s, _ in METHODS.values()}), 25.0)}
+    for strategy, _ in METHODS.values():
+        assert required_nodes(strategy) <= names
+
+
+def test_cause_names_the_dead_node():
+    assert name_cause("no_grasp", "no pose", "normal_error", {"perception_manager", "grasp_ne"}) == \
+        ("perception_down", "no pose; dead: grasp_ne, perception_manager")
+    assert name_cause("no_grasp", "no pose", "yolo_box", {"detector"}) == ("detector_down", "no pose; dead: detector")
+    # The detector does not explain a pose missing from a strategy that does not use it.
+    assert name_cause("no_grasp", "no pose", "ascc", {"detector"}) == ("no_grasp", "no pose")
+    assert name_cause("backend_error", "seal oracle unavailable", "ascc", {"oracle"}) == \
+        ("oracle_down", "seal oracle unavailable; dead: oracle")
+    assert name_cause("oracle_unknown", "never learned", "ascc", {"oracle"})[0] == "oracle_down"
+    # Physical failures stay what they are, whatever was down.
+    assert name_cause("no_seal", "leak", "ascc", {"oracle", "perception_manager"}) == ("no_seal", "leak")
+    assert name_cause("no_grasp", "no pose", "ascc", set()) == ("no_grasp", "no pose")
+
+
+def test_nodelets_of_the_manager_are_its_load_lines():
+    session = Session("/tmp/bagpick_fault_test_logs", ["normal_error", "seal_aware"])
+    assert session.nodelets_of("perception_manager") == ["preprocess", "grasp_ne", "preprocess_all", "grasp_sa"]
+    assert session.nodelets_of("oracle") == []
+
+
+def _rows(trials, causes, t):
+    """One row per (trial, method); causes: {(trial index, method): cause}; t: trial index -> start s."""
+    rows = []
+    for i, trial in enumerate(trials):
+        for m in METHODS:
+            cause = causes.get((i, m), "")
+            rows.append(dict(scene_id=trial.scene_id, strategy=m, success=not cause, cause=cause, detail="",
+                             t_start_s=t(i), t_end_s=t(i) + 5.0))
+    return rows
+
+
+def test_accounting_finds_missing_and_duplicate_rows():
+    trials = quick_grid(0)
+    rows = _rows(trials, {}, lambda i: 10.0 * i)
+    assert account(trials, METHODS, rows) == dict(expected=96, rows=96, missing=[], duplicate=[], unexpected=[])
+    broken = rows[1:] + [rows[5]]
+    acc = account(trials, METHODS, broken)
+    assert acc["missing"] == [(trials[0].scene_id, "yolo_box")]
+    assert acc["duplicate"] == [(rows[5]["scene_id"], rows[5]["strategy"])]
+
+
+def test_report_counts_affected_trials_and_recovery():
+    trials = quick_grid(0)
+    causes = {(3, m): "perception_down" for m in METHODS}
+    causes.update({(4, m): "perception_down" for m in METHODS})
+    causes[(6, "yolo_box")] = "detector_down"
+    causes.update({(9, m): "oracle_down" for m in METHODS})
+    rows = _rows(trials, causes, lambda i: 10.0 * i)
+    events = [dict(node="perception_manager", trial=3, t_kill=30.0, t_restart=45.0, t_ready=47.0),
+              dict(node="detector", trial=6, t_kill=60.0, t_restart=75.0, t_ready=80.0),
+              dict(node="oracle", trial=9, t_kill=92.0, t_restart=107.0, t_ready=108.0)]
+    windows = fault_windows(events, rows, METHODS)
+    assert [len(w["affected"]) for w in windows] == [16, 1, 8]
+    # Recovery: kill to the end of the first later trial needing the node that ran normally.
+    assert [w["recovery_s"] for w in windows] == [25.0, 15.0, 13.0]
+    text, ok = fault_report(trials, METHODS, rows, events)
+    assert ok, text
+    assert "| perception_manager | 3 (" in text and "| 16 | perception_down 16 | 25.0 |" in text
+    # A lost row or a fault cause no fault explains fails the report.
+    _, ok = fault_report(trials, METHODS, rows[:-1], events)
+    assert not ok
+    stray = _rows(trials, {**causes, (0, "ascc"): "oracle_down"}, lambda i: 10.0 * i)
+    text, ok = fault_report(trials, METHODS, stray, events)
+    assert not ok and "- [ ] no fault cause outside a fault (1)" in text
+
+
+def test_rows_round_trip_with_fault_fields(tmp_path):
+    trials = quick_grid(0)[:1]
+    rows = _rows(trials, {(0, "ascc"): "oracle_down"}, lambda i: 1.5)
+    write_rows(tmp_path / "trials.csv", rows)
+    back = read_rows(tmp_path / "trials.csv")
+    assert len(back) == len(METHODS) and set(FAULT_FIELDS) == set(back[0])
+    assert [r["cause"] for r in back if not r["success"]] == ["oracle_down"] and back[0]["t_end_s"] == 6.5
