@@ -63,6 +63,14 @@ experiment: build
 	  --out $(REPO)/results/experiment$(if $(QUICK),_quick) $(if $(QUICK),--quick)
 	$(if $(QUICK),,$(ENV) rosrun bag_experiment run_session multibag --count 50 --out $(REPO)/results/experiment/multibag)
 
+# Fault run: the QUICK grid on dev seeds while the perception manager (with its nodelets), the
+# detector and the oracle are each killed (SIGKILL) and restarted by the session; every trial row
+# kept with a named cause. Report in results/reports/faults/, node logs in results/faults/.
+.PHONY: fault-run
+fault-run: build
+	$(ENV) rosrun bag_experiment run_session faults --out $(REPO)/results/reports/faults \
+	  --log-dir $(REPO)/results/faults/ros_logs
+
 # System identification of bag_sim's free physics on dev seeds -> bag_sim/config/calibration.yaml
 # and results/reports/calibration/; perception is cached in results/offline/.
 calibrate: build

@@ -117,6 +117,7 @@ class FaultTolerantDriver(TrialDriver):
         self.health = NodeHealth(watched_entries(strategies))
         self.oracle_wait, self.t0 = oracle_wait, time.monotonic() if t0 is None else t0
         self._dead, self._oracle_unknown = set(), None
+        self.before_pick = None  # called with the pick's index in its trial (the injector's hook)
 
     def now(self):
         return round(time.monotonic() - self.t0, 2)
@@ -152,6 +153,8 @@ class FaultTolerantDriver(TrialDriver):
         for method, (strategy, _) in self.methods.items():
             if only is not None and method != only:
                 continue
+            if self.before_pick is not None:
+                self.before_pick(len(rows))
             if answers.get(strategy) is not None and self._oracle_unknown is not None and not self._oracle_back():
                 rows.append(self._failed_row(row_base, method, "oracle_unknown",
                                              f"the oracle did not learn scene {self._oracle_unknown} in "
@@ -198,6 +201,7 @@ class FaultInjector:
         self.health = NodeHealth(watched_entries(strategies), caller="/fault_injector_health")
         self.ready_timeout = ready_timeout
         self.events, self.threads = [], []
+        self._at_pick = []  # (fault, event) waiting for their trial's second pick
 
     def now(self):
         return round(time.monotonic() - self.t0, 2)
@@ -208,11 +212,24 @@ class FaultInjector:
             event = dict(fault.as_dict(), scene_id=scene_id, t_kill=None, t_restart=None, t_ready=None,
                          restarted=[], error="")
             self.events.append(event)
-            if fault.delay_s <= 0:
-                self._kill(event)
-            thread = threading.Thread(target=self._run, args=(fault, event), daemon=True)
-            thread.start()
-            self.threads.append(thread)
+            if fault.when == "pick":
+                self._at_pick.append((fault, event))
+            else:
+                self._start(fault, event)
+
+    def before_pick(self, index):
+        """The driver's hook: a `when="pick"` fault of this trial starts at its second pick."""
+        if index == 1:
+            for fault, event in self._at_pick:
+                self._start(fault, event)
+            self._at_pick = []
+
+    def _start(self, fault, event):
+        if fault.delay_s <= 0:
+            self._kill(event)
+        thread = threading.Thread(target=self._run, args=(fault, event), daemon=True)
+        thread.start()
+        self.threads.append(thread)
 
     def _kill(self, event):
         event["t_kill"] = self.now()

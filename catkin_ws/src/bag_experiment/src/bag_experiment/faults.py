@@ -24,8 +24,9 @@ EXPLAINABLE = {"no_grasp", "oracle_unknown", "backend_error", "pick_call_failed"
 class Fault:
     node: str        # session entry, one of FAULT_NODES
     trial: int       # grid index of the trial it is killed in
-    delay_s: float   # after that trial started
+    delay_s: float   # after the moment `when`
     down_s: float    # dead this long before the session restarts it
+    when: str = "start"  # "start": of the trial; "pick": of the trial's second pick (the controller mid-run)
 
     def as_dict(self):
         return asdict(self)
