@@ -95,7 +95,7 @@ def test_report_counts_affected_trials_and_recovery():
     assert [w["recovery_s"] for w in windows] == [25.0, 15.0, 13.0]
     text, ok = fault_report(trials, METHODS, rows, events)
     assert ok, text
-    assert "| perception_manager | 3 (" in text and "| 16 | perception_down 16 | 25.0 |" in text
+    assert "| perception_manager | 3 (" in text and "| 16 (2) | perception_down 16 | 25.0 |" in text
     # A lost row or a fault cause no fault explains fails the report.
     _, ok = fault_report(trials, METHODS, rows[:-1], events)
     assert not ok
@@ -111,3 +111,16 @@ def test_rows_round_trip_with_fault_fields(tmp_path):
     back = read_rows(tmp_path / "trials.csv")
     assert len(back) == len(METHODS) and set(FAULT_FIELDS) == set(back[0])
     assert [r["cause"] for r in back if not r["success"]] == ["oracle_down"] and back[0]["t_end_s"] == 6.5
+
+
+def test_recovery_of_a_fault_mid_trial_counts_only_rows_after_the_failures():
+    """The oracle dies at the second pick of a trial: the first pick (before the kill) is no recovery."""
+    trials = quick_grid(0)[:1]
+    methods = {"yolo_box": ("yolo_box", 1), "normal_error": ("normal_error", 1), "ascc": ("ascc", 1)}
+    ends = {"yolo_box": (1.0, ""), "normal_error": (3.0, "oracle_down"), "ascc": (20.0, "")}
+    rows = [dict(scene_id=trials[0].scene_id, strategy=m, success=not c, cause=c, t_start_s=0.0, t_end_s=t)
+            for m, (t, c) in ends.items()]
+    events = [dict(node="oracle", trial=0, t_kill=2.0, t_restart=17.0, t_ready=18.0)]
+    (window,) = fault_windows(events, rows, methods)
+    assert [r["strategy"] for r in window["affected"]] == ["normal_error"]
+    assert window["recovery_s"] == 18.0

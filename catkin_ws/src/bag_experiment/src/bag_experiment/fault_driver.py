@@ -10,7 +10,7 @@ from urllib.parse import urlparse
 import rosgraph
 import rospy
 
-from .faults import name_cause, required_nodes
+from .faults import EXPLAINABLE, name_cause, required_nodes
 from .ros_driver import TrialDriver
 
 # Session entries (session.py) that are ROS nodes of their own, by graph name. A nodelet
@@ -165,6 +165,8 @@ class FaultTolerantDriver(TrialDriver):
                 except rospy.ServiceException as e:  # CallTimeout included
                     rows.append(self._failed_row(row_base, method, "pick_call_failed", f"{type(e).__name__}: {e}"))
             rows[-1]["t_end_s"] = self.now()
+            if not rows[-1]["success"] and rows[-1]["cause"] in EXPLAINABLE:
+                self._dead |= self.health.down()  # now, while the node that failed it may still be down
         return rows
 
     def run_trial(self, trial):

@@ -89,16 +89,16 @@ def fault_windows(events, rows, methods):
     """Per injected fault (an event: the Fault's fields plus t_kill, t_restart, t_ready in s
     since the run's start, None where it did not happen): the rows it touched and recovery.
     affected: rows whose cause is the fault's cause and that ran while it was down;
-    recovery_s: from the kill to the end of the first later row of a method needing the
-    node with no fault cause."""
+    recovery_s: from the kill to the end of the first row of a method needing the node that
+    ended after the last affected row with no fault cause."""
     out = []
     for ev in events:
         cause = FAULT_CAUSES[ev["node"]]
         back = ev.get("t_ready") if ev.get("t_ready") is not None else float("inf")
         affected = [r for r in rows if r["cause"] == cause and r["t_end_s"] >= ev["t_kill"] and r["t_start_s"] <= back]
-        after = max([r["t_start_s"] for r in affected], default=ev["t_kill"])
+        after = max([r["t_end_s"] for r in affected], default=ev["t_kill"])
         needs = [r for r in rows if method_needs(methods[r["strategy"]][0], ev["node"])
-                 and r["t_start_s"] >= after and r["cause"] not in FAULT_CAUSES.values()]
+                 and r["t_end_s"] > after and r["cause"] not in FAULT_CAUSES.values()]
         first = min(needs, key=lambda r: r["t_end_s"], default=None)
         out.append(dict(ev, cause=cause, affected=affected,
                         recovery_s=None if first is None else round(first["t_end_s"] - ev["t_kill"], 1)))
@@ -141,12 +141,14 @@ def fault_report(trials, methods, rows, events, unexpected_deaths=(), title="Fau
     lines = [f"# {title}", "",
              f"{len(trials)} scenes x {len(methods)} methods; {len(events)} nodes killed with SIGKILL and restarted "
              "by the session with the same rosrun line (nodelets re-loaded into a restarted manager).", "",
-             "| node | killed in trial | kill (s) | restarted (s) | back (s) | trials affected | causes | recovery (s) |",
+             "| node | killed in trial | kill (s) | restarted (s) | back (s) | rows affected (trials) | causes | "
+             "recovery (s) |",
              "|---|---|---:|---:|---:|---:|---|---:|"]
     for w in windows:
         causes = Counter(r["cause"] for r in w["affected"])
         lines.append(f"| {w['node']} | {w['trial']} ({w.get('scene_id', '')}) | {_fmt(w['t_kill'])} | "
-                     f"{_fmt(w.get('t_restart'))} | {_fmt(w.get('t_ready'))} | {len(w['affected'])} | "
+                     f"{_fmt(w.get('t_restart'))} | {_fmt(w.get('t_ready'))} | {len(w['affected'])} "
+                     f"({len({r['scene_id'] for r in w['affected']})}) | "
                      f"{', '.join(f'{c} {n}' for c, n in causes.items()) or '-'} | {_fmt(w['recovery_s'])} |")
     lines += ["", "Trials affected (scene, method, cause, detail):", ""]
     for w in windows:
