@@ -150,6 +150,7 @@ def fault_report(trials, methods, rows, events, unexpected_deaths=(), title="Fau
                      f"{_fmt(w.get('t_restart'))} | {_fmt(w.get('t_ready'))} | {len(w['affected'])} "
                      f"({len({r['scene_id'] for r in w['affected']})}) | "
                      f"{', '.join(f'{c} {n}' for c, n in causes.items()) or '-'} | {_fmt(w['recovery_s'])} |")
+    lines += [f"- {w['node']}: restart failed: {w['error']}" for w in windows if w.get("error")]
     lines += ["", "Trials affected (scene, method, cause, detail):", ""]
     for w in windows:
         for r in w["affected"]:
@@ -159,8 +160,8 @@ def fault_report(trials, methods, rows, events, unexpected_deaths=(), title="Fau
         f"no trial row lost ({len(acc['missing'])} missing, {len(acc['duplicate'])} duplicate)":
             not acc["missing"] and not acc["duplicate"] and not acc["unexpected"],
         "every killed node's trials carry its cause": all(w["affected"] for w in windows),
-        "every fault recovered (a later trial needing the node ran normally)":
-            all(w["recovery_s"] is not None for w in windows),
+        "every fault recovered (the node back, a later trial needing it ran normally)":
+            all(w["recovery_s"] is not None and w.get("t_ready") is not None for w in windows),
         f"no fault cause outside a fault ({len(stray)})": not stray,
         f"no other node died ({', '.join(unexpected_deaths) or 'none'})": not unexpected_deaths,
     }
