@@ -1,5 +1,11 @@
-"""Fault-run core without a ROS master: schedule, cause naming, row accounting, report."""
+"""Fault-run core without a ROS master: schedule, cause naming, row accounting, report,
+and the fault-tolerant driver's bookkeeping with fakes for the oracle and the graph."""
+import time
+
 import pytest
+import rospy
+
+from bag_experiment.fault_driver import BoundedProxy, CallTimeout, FaultTolerantDriver
 
 from bag_experiment.faults import (FAULT_FIELDS, Fault, account, fault_report, fault_schedule, fault_windows,
                                    name_cause, read_rows, required_nodes, write_rows)
@@ -124,3 +130,57 @@ def test_recovery_of_a_fault_mid_trial_counts_only_rows_after_the_failures():
     (window,) = fault_windows(events, rows, methods)
     assert [r["strategy"] for r in window["affected"]] == ["normal_error"]
     assert window["recovery_s"] == 18.0
+
+
+class _Slow:
+    resolved_name = "/slow"
+
+    def __call__(self):
+        time.sleep(3.0)
+
+
+class _DeadOracle:
+    resolved_name = "/check_grasp"
+
+    def __call__(self, probe):
+        raise rospy.ServiceException("unable to connect to service: connection refused")
+
+
+class _Health:
+    def __init__(self, dead):
+        self.dead = set(dead)
+
+    def down(self, entries=None):
+        return set(self.dead) if entries is None else self.dead & set(entries)
+
+
+def test_bounded_call_gives_up_instead_of_hanging():
+    start = time.monotonic()
+    with pytest.raises(CallTimeout, match="/slow gave no answer in 0.2 s"):
+        BoundedProxy(_Slow(), 0.2)()
+    assert time.monotonic() - start < 1.0
+
+
+def _driver_without_ros(dead):
+    """The fault-tolerant driver's bookkeeping with fakes for the oracle and the graph."""
+    driver = FaultTolerantDriver.__new__(FaultTolerantDriver)
+    driver.methods = {"ascc": ("ascc", 1), "yolo_box": ("yolo_box", 1)}
+    driver.oracle, driver.health, driver.oracle_wait = BoundedProxy(_DeadOracle(), 1.0), _Health(dead), 10.0
+    driver.t0, driver._dead, driver._oracle_unknown, driver.before_pick = time.monotonic(), set(), "s1", None
+    return driver
+
+
+def test_driver_names_trials_of_a_dead_oracle_and_keeps_every_row():
+    driver = _driver_without_ros({"oracle"})
+    answers = {"ascc": ("pose", None, 1.0), "yolo_box": None}
+    rows = driver.name_rows(driver.pick_each(answers, dict(scene_id="s1")), t_start=0.0)
+    assert [(r["strategy"], r["cause"], r["attempts"]) for r in rows] == [("ascc", "oracle_down", 0),
+                                                                         ("yolo_box", "no_grasp", 0)]
+    assert "did not learn scene s1" in rows[0]["detail"] and rows[0]["dead_nodes"] == "oracle"
+
+
+def test_driver_names_a_missing_pose_after_the_detector():
+    driver = _driver_without_ros({"detector"})
+    driver._oracle_unknown = None
+    rows = driver.name_rows(driver.pick_each({"ascc": None, "yolo_box": None}, dict(scene_id="s2")), t_start=0.0)
+    assert [r["cause"] for r in rows] == ["no_grasp", "detector_down"]
