@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest node: a small rosrun session (seal_aware only) started by this node on the
 test's master; the oracle is killed (SIGKILL) at the start of the second trial and
-restarted by the session 12 s later. The killed trial's row must name `oracle_down`, no
+restarted by the session 18 s later. The killed trial's row must name `oracle_down`, no
 row may be lost, no trial may hang, and the trials after the restart must pick again."""
 import os
 import time
@@ -19,7 +19,7 @@ from bag_experiment.session import STRATEGY_NODES, Session
 METHODS = {"seal_aware": ("seal_aware", 1)}
 # Four big-bag scenes of the QUICK grid on dev seeds (each picked by seal_aware in a healthy session).
 TRIALS = check_purpose(quick_grid(purpose_base("dev"))[6:10], "dev")
-ORACLE_WAIT, POSE_TIMEOUT = 10.0, 15.0
+ORACLE_WAIT, POSE_TIMEOUT, DOWN = 15.0, 15.0, 18.0  # DOWN > ORACLE_WAIT: the second trial cannot wait it out
 # A trial may take its bounded waits (oracle, poses) and a pick; nothing longer.
 TRIAL_LIMIT = ORACLE_WAIT + POSE_TIMEOUT + 30.0
 
@@ -58,7 +58,7 @@ class OracleFault(unittest.TestCase):
             time.sleep(0.2)
         self.assertGreaterEqual(points.get_num_connections(), 1, f"perception never subscribed; dead: {session.dead_nodes()}")
         rospy.sleep(1.0)
-        injector = FaultInjector(session, [Fault("oracle", 1, 0.0, 12.0)], ["seal_aware"], t0)
+        injector = FaultInjector(session, [Fault("oracle", 1, 0.0, DOWN)], ["seal_aware"], t0)
         rows, durations = [], []
         for index, trial in enumerate(TRIALS):
             injector.before_trial(index, trial.scene_id)
