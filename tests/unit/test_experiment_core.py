@@ -63,12 +63,14 @@ def test_causes_use_the_physical_cause():
     assert values["edge"] == "2" and values["port"] == "1" and values["failures"] == "3"
 
 
-def test_oracle_cause_parsing():
-    failed = SimpleNamespace(success=False, cause="no_seal",
-                             detail="step=seal: vacuum 0 Pa [oracle: sealed=false success=false cause=seam x]")
+def test_oracle_cause_is_read_from_the_typed_field():
+    # The detail text may say anything: the cause comes from PickResult.oracle_cause.
+    failed = SimpleNamespace(success=False, cause="no_seal", oracle_cause="seam",
+                             detail="step=seal: vacuum 0 Pa [oracle: cause=edge]")
     assert oracle_cause(failed) == "seam"
-    assert oracle_cause(SimpleNamespace(success=False, cause="unreachable", detail="no IK")) == "unreachable"
-    assert oracle_cause(SimpleNamespace(success=True, cause="", detail="")) == ""
+    # not asked (or no cause named): the controller's own cause
+    assert oracle_cause(SimpleNamespace(success=False, cause="unreachable", oracle_cause="", detail="")) == "unreachable"
+    assert oracle_cause(SimpleNamespace(success=True, cause="", oracle_cause="", detail="")) == ""
 
 
 def test_multibag_grid_mixes_two_to_four_bags():

@@ -21,12 +21,38 @@ catkin_package(
   CATKIN_DEPENDS roscpp bag_msgs std_msgs geometry_msgs sensor_msgs trajectory_msgs tf2 tf2_ros
   DEPENDS orocos_kdl urdfdom)
 
+# ---- The cause table (name <-> code) from bag_msgs/msg/PickCause.msg, the one list of
+# causes; generated here so that the core needs no ROS headers.
+set(UR5SC_CAUSE_MSG "")
+foreach(f ${bag_msgs_MESSAGE_FILES})
+  if(f MATCHES "/PickCause\\.msg$")
+    set(UR5SC_CAUSE_MSG "${f}")
+  endif()
+endforeach()
+if(NOT UR5SC_CAUSE_MSG)
+  message(FATAL_ERROR "ur5_suction_control: bag_msgs/msg/PickCause.msg not found in bag_msgs_MESSAGE_FILES")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${UR5SC_CAUSE_MSG}")
+file(STRINGS "${UR5SC_CAUSE_MSG}" _cause_lines REGEX "^uint8 +[A-Z_]+ *= *[0-9]+")
+set(UR5SC_CAUSE_ENTRIES "")
+foreach(line ${_cause_lines})
+  string(REGEX REPLACE "^uint8 +([A-Z_]+) *= *([0-9]+).*$" "\\1" _name "${line}")
+  string(REGEX REPLACE "^uint8 +([A-Z_]+) *= *([0-9]+).*$" "\\2" _code "${line}")
+  string(TOLOWER "${_name}" _lname)
+  if(_name STREQUAL "NONE")
+    set(_lname "")
+  endif()
+  string(APPEND UR5SC_CAUSE_ENTRIES "    {\"${_lname}\", ${_code}},\n")
+endforeach()
+configure_file(src/cause_table.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cause_table.inc @ONLY)
+
 # ---- ROS-free core: KDL + urdfdom + Eigen + yaml-cpp (+ POSIX sockets for URScript)
 add_library(${PROJECT_NAME}_core
-  src/types.cpp src/ur_dh.cpp src/robot_model.cpp src/ik_solver.cpp src/checks.cpp
+  src/causes.cpp src/types.cpp src/ur_dh.cpp src/robot_model.cpp src/ik_solver.cpp src/checks.cpp
   src/trajectory.cpp src/sim_backend.cpp src/pick_sequence.cpp src/urscript_backend.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include
   ${EIGEN3_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(${PROJECT_NAME}_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
   yaml-cpp pthread)
 target_compile_definitions(${PROJECT_NAME}_core PUBLIC
@@ -66,6 +92,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_urscript ${PROJECT_NAME}_core)
   catkin_add_gtest(test_readme_parameters test/test_readme_parameters.cpp test/gtest_main.cpp)
   target_compile_definitions(test_readme_parameters PRIVATE UR5SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catkin_add_gtest(test_causes test/test_causes.cpp test/gtest_main.cpp)
+  target_link_libraries(test_causes ${PROJECT_NAME}_core)
+  target_compile_definitions(test_causes PRIVATE UR5SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Our URDF->KDL conversion against Debian's kdl_parser (which links roscpp: test only).
   catkin_add_gtest(test_kdl_parser_equivalence test/test_kdl_parser_equivalence.cpp test/gtest_main.cpp)
   target_include_directories(test_kdl_parser_equivalence PRIVATE ${kdl_parser_INCLUDE_DIRS})

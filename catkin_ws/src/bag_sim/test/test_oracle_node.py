@@ -7,6 +7,7 @@ import numpy as np
 import rospy
 import rostest
 
+from bag_msgs.msg import PickCause
 from bag_msgs.srv import CheckGrasp, CheckGraspRequest
 from geometry_msgs.msg import Point, Vector3
 from bag_sim.oracle import check_grasp, bag_surface_point, body_center_local
@@ -36,14 +37,14 @@ class OracleNodeTest(unittest.TestCase):
         self.assertIsNotNone(resp)
         self.assertTrue(resp.success)
         self.assertTrue(resp.sealed)
-        self.assertEqual(resp.cause, "")
+        self.assertEqual((resp.cause, resp.cause_code), ("", PickCause.NONE))
         self.assertAlmostEqual(resp.vacuum_pressure, 52000.0)
         # on the port: the same answer as the Python API
         pp, pn = bag_surface_point(sc, 0, sc.bags[0].mesh.port_tips[0, :2])
         req.cup_center, req.approach = Point(*pp), Vector3(*(-pn))
         r = srv(req)
         api = check_grasp(sc, pp, -pn, 0.01, 5.0, rng=0)
-        self.assertEqual((r.success, r.cause), (False, "port"))
+        self.assertEqual((r.success, r.cause, r.cause_code), (False, "port", PickCause.PORT))
         self.assertEqual(r.cause, api.cause)
         with self.assertRaises(rospy.ServiceException):
             req.scene_id = "no_such_scene"

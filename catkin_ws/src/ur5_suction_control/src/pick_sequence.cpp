@@ -383,6 +383,7 @@ PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int 
     a.cause = st.ok ? "" : st.cause;
     a.detail = st.detail;
     a.contact = contact;
+    if (contact) a.oracle_cause = b.sealVerdictCause();
     a.vacuum_pressure = pressure;
     a.start_time = start - t0;
     a.end_time = b.now() - t0;
@@ -395,6 +396,7 @@ PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int 
     out.detail = "step=" + stp + ": " + st.detail;
     const std::string diag = b.diagnosis();
     if (!diag.empty()) out.detail += " [" + diag + "]";
+    out.oracle_cause = b.sealVerdictCause();
     if (out.seal_attempts > 1) {
       out.detail += "; " + std::to_string(out.seal_attempts) + " seal attempts:";
       for (const auto& a : out.records)

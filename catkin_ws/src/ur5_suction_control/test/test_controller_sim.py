@@ -9,7 +9,7 @@ import rospy
 import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
-from bag_msgs.msg import PickResult
+from bag_msgs.msg import PickCause, PickResult
 from bag_msgs.srv import Pick, PickRequest, PickRanked, PickRankedRequest
 from geometry_msgs.msg import PointStamped, PoseStamped
 from sensor_msgs.msg import JointState
@@ -109,6 +109,9 @@ class ControllerSimTest(unittest.TestCase):
         self.assertFalse(res.success)
         self.assertEqual(res.cause, "no_seal", res.detail)
         self.assertIn("edge", res.detail)
+        # The oracle's physical cause as typed fields beside the controller's.
+        self.assertEqual((res.cause_code, res.oracle_cause, res.oracle_cause_code),
+                         (PickCause.NO_SEAL, "edge", PickCause.EDGE))
 
     def test_c_unreachable_and_below_table_refused_without_motion(self):
         for g, cause in ((pose("base_link", 0.88, 0.0, 0.05), "unreachable"),
@@ -148,6 +151,7 @@ class ControllerSimTest(unittest.TestCase):
         res, tcp, js = self.run_pick(pose("base_link", 0.50, -0.20, 0.05))
         self.assertFalse(res.success)
         self.assertEqual(res.cause, "seal_lost", res.detail)
+        self.assertEqual((res.cause_code, res.oracle_cause_code), (PickCause.SEAL_LOST, PickCause.MELTING))
         time.sleep(0.5)
         with self.lock:
             later = list(type(self).js)[-10:]
@@ -179,6 +183,9 @@ class ControllerSimTest(unittest.TestCase):
         a0, a1 = res.attempts
         self.assertEqual((a0.grasp_index, a0.step, a0.cause, a0.contact), (0, "seal", "no_seal", True))
         self.assertIn("edge", a0.detail)
+        self.assertEqual((a0.cause_code, a0.oracle_cause, a0.oracle_cause_code),
+                         (PickCause.NO_SEAL, "edge", PickCause.EDGE))
+        self.assertEqual((a1.cause_code, a1.oracle_cause, res.result.cause_code), (PickCause.NONE, "", PickCause.NONE))
         self.assertLess(a0.vacuum_pressure, 5000.0)
         self.assertEqual((a1.grasp_index, a1.step, a1.cause, a1.contact), (1, "", "", True))
         self.assertGreater(a1.vacuum_pressure, 30000.0)

@@ -90,6 +90,9 @@ TEST(Pick, NoSealRetreatsAndReportsNoSeal) {
   EXPECT_EQ(o.cause, "no_seal");
   EXPECT_EQ(o.failed_step, "seal");
   EXPECT_NE(o.detail.find("cause=edge"), std::string::npos) << o.detail;  // oracle's reason kept
+  EXPECT_EQ(o.oracle_cause, "edge");  // and as a field of its own
+  ASSERT_EQ(o.records.size(), 1u);
+  EXPECT_EQ(o.records[0].oracle_cause, "edge");
   EXPECT_FALSE(r.sim.vacuumOn());
   const Eigen::Vector3d tcp = r.m->fk(r.sim.jointPositions()).translation();
   EXPECT_LT((tcp - Eigen::Vector3d(0.5, 0.0, 0.15)).norm(), 1e-6);  // back at pre-grasp
@@ -101,6 +104,7 @@ TEST(Pick, WeakSealIsATimeout) {
   const PickOutcome o = r.pick(down(0.5, 0.0, 0.05));
   EXPECT_EQ(o.cause, "timeout");
   EXPECT_EQ(o.failed_step, "seal");
+  EXPECT_EQ(o.oracle_cause, "");  // the oracle named no cause
 }
 
 TEST(Pick, SealLostInTransportStopsTheArm) {
@@ -111,6 +115,7 @@ TEST(Pick, SealLostInTransportStopsTheArm) {
   const PickOutcome o = r.pick(down(0.5, 0.0, 0.05));
   EXPECT_FALSE(o.success);
   EXPECT_EQ(o.cause, "seal_lost");
+  EXPECT_EQ(o.oracle_cause, "melting");
   EXPECT_TRUE(o.failed_step == "lift" || o.failed_step == "place") << o.failed_step;
   // Stopped: neither at the place pose nor home, and above the grasp.
   const Eigen::Vector3d tcp = r.m->fk(r.sim.jointPositions()).translation();

@@ -1,7 +1,6 @@
 """Reports of an experiment from its trials.csv: Table 2 layout with Wilson intervals,
 the paper's table beside it, Fig. 11 (success by strategy and bag size), failure causes."""
 import csv
-import re
 from collections import Counter, defaultdict
 from pathlib import Path
 
@@ -16,11 +15,11 @@ FIELDS = ["strategy", "size", "orientation_deg", "tilt_deg", "random", "seed", "
 
 def oracle_cause(result):
     """The simulator's physical cause behind a controller failure (the controller itself
-    only sees e.g. no_seal or seal_lost); the controller's cause when the oracle was not asked."""
+    only sees e.g. no_seal or seal_lost), from the PickResult's typed field; the
+    controller's cause when the oracle was not asked or named none."""
     if result.success:
         return ""
-    found = re.search(r"\[oracle: .*?cause=([a-z_]+)", result.detail)
-    return found.group(1) if found else result.cause
+    return result.oracle_cause or result.cause
 
 
 def write_trials(path, rows):

@@ -52,6 +52,9 @@ class Backend {
   virtual double now() = 0;
   // Extra information for a failure report (e.g. the oracle's cause); may be "".
   virtual std::string diagnosis() { return ""; }
+  // The physical cause of the last seal verdict (sim: the oracle's cause name), "" when
+  // there is none; carried as a typed field so no one parses diagnosis().
+  virtual std::string sealVerdictCause() { return ""; }
 };
 
 }  // namespace ur5sc

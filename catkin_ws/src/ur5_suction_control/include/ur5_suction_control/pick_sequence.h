@@ -70,6 +70,7 @@ struct AttemptRecord {
   std::string step;   // failed step ("" = this attempt picked the bag)
   std::string cause;  // "" on success
   std::string detail;
+  std::string oracle_cause;      // the backend's seal verdict cause after contact ("" = none)
   bool contact = false;          // the vacuum was switched on against the bag
   double vacuum_pressure = 0.0;  // Pa at the end of the seal wait
   double start_time = 0.0, end_time = 0.0;
@@ -78,6 +79,7 @@ struct AttemptRecord {
 struct PickOutcome {
   bool success = false;
   std::string cause, detail, failed_step;
+  std::string oracle_cause;  // the backend's seal verdict cause at the failure ("" = none)
   int attempts = 0;
   int grasp_index = -1;      // which of the given grasps was used
   double cycle_time = 0.0;   // backend seconds (simulated seconds for sim)

@@ -43,6 +43,7 @@ class SimBackend : public Backend {
   void wait(double seconds) override;
   double now() override { return t_; }
   std::string diagnosis() override;
+  std::string sealVerdictCause() override { return answer_.ok ? answer_.cause : ""; }
   void setJoints(const JointVector& q) { q_ = q; qd_.setZero(); }
   bool vacuumOn() const { return vacuum_on_; }
 

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include "ur5_suction_control/causes.h"
 #include "ur5_suction_control/pick_sequence.h"
 #include "ur5_suction_control/sim_backend.h"
 #include "ur5_suction_control/urscript_backend.h"
@@ -41,6 +42,13 @@ T param(ros::NodeHandle& pnh, const std::string& name, const T& def) {
   ROS_FATAL("controller_node: %s", what.c_str());
   ros::shutdown();
   std::exit(1);
+}
+
+// The typed codes beside the cause names (bag_msgs/PickCause).
+bag_msgs::PickResult& withCodes(bag_msgs::PickResult& r) {
+  r.cause_code = causeCode(r.cause);
+  r.oracle_cause_code = causeCode(r.oracle_cause);
+  return r;
 }
 
 [[noreturn]] void badParam(const std::string& name, const std::string& why) {
@@ -310,6 +318,12 @@ class ControllerNode {
 
   bag_msgs::PickResult runPick(const std::vector<geometry_msgs::PoseStamped>& msgs, int max_seal_attempts = 0,
                                std::vector<bag_msgs::PickAttempt>* attempts = nullptr) {
+    bag_msgs::PickResult r = runPickUncoded(msgs, max_seal_attempts, attempts);
+    return withCodes(r);
+  }
+
+  bag_msgs::PickResult runPickUncoded(const std::vector<geometry_msgs::PoseStamped>& msgs, int max_seal_attempts,
+                                      std::vector<bag_msgs::PickAttempt>* attempts) {
     bag_msgs::PickResult r;
     r.header.stamp = ros::Time::now();
     r.header.frame_id = cfg_.base_frame;
@@ -348,6 +362,9 @@ class ControllerNode {
         m.grasp_pose = in_base[a.grasp_index];
         m.step = a.step;
         m.cause = a.cause;
+        m.cause_code = causeCode(a.cause);
+        m.oracle_cause = a.oracle_cause;
+        m.oracle_cause_code = causeCode(a.oracle_cause);
         m.detail = a.detail;
         m.contact = a.contact;
         m.vacuum_pressure = a.vacuum_pressure;
@@ -361,6 +378,7 @@ class ControllerNode {
     r.header.stamp = ros::Time::now();
     r.success = o.success;
     r.cause = o.cause;
+    r.oracle_cause = o.oracle_cause;
     r.detail = o.detail;
     r.attempts = o.attempts;
     r.cycle_time = o.cycle_time;
@@ -402,12 +420,14 @@ class ControllerNode {
       res.result.cause = "invalid_input";
       res.result.detail = "max_seal_attempts must be in [0, 100] (0 = the node's ~max_seal_attempts)";
       ROS_ERROR_THROTTLE(1.0, "controller_node: pick_ranked refused: %s", res.result.detail.c_str());
+      withCodes(res.result);
       return true;
     }
     if (req.grasps.empty()) {
       res.result.cause = "invalid_input";
       res.result.detail = "no grasp pose given";
       ROS_ERROR_THROTTLE(1.0, "controller_node: pick_ranked refused: %s", res.result.detail.c_str());
+      withCodes(res.result);
       return true;
     }
     res.result = runPick(req.grasps, req.max_seal_attempts, &res.attempts);

@@ -1,0 +1,38 @@
+# The one list of causes a suction pick can end with, as codes. A cause's name (the string
+# carried beside each code, and written to the experiment's trials.csv) is its constant in
+# lower case; NONE ("") means success. ur5_suction_control generates its C++ name table
+# from this file at build time and bag_sim.causes reads these constants in Python, so a
+# cause is added here and nowhere else. Codes are stable: append, never renumber.
+uint8 NONE = 0
+# the controller (ur5_suction_control): input, planning and safety checks
+uint8 INVALID_INPUT = 1
+uint8 APPROACH_NOT_DOWNWARD = 2
+uint8 OUTSIDE_WORKSPACE = 3
+uint8 BELOW_TABLE = 4
+uint8 UNREACHABLE = 5
+uint8 SINGULAR = 6
+uint8 COLLISION = 7
+uint8 DISCONTINUITY = 8
+uint8 SPEED_LIMIT = 9
+# the controller: seal and carry
+uint8 NO_SEAL = 10
+uint8 TIMEOUT = 11
+uint8 SEAL_LOST = 12
+# the controller: robot state and backend
+uint8 STALE_STATE = 13
+uint8 IMPLAUSIBLE_STATE = 14
+uint8 STATE_MISMATCH = 15
+uint8 STATE_LOST = 16
+uint8 BACKEND_ERROR = 17
+uint8 BUSY = 18
+# the seal oracle's physical causes (bag_sim.oracle.CAUSES; no_seal is shared above)
+uint8 EDGE = 30
+uint8 SEAM = 31
+uint8 PORT = 32
+uint8 PEEL = 33
+uint8 SLIP = 34
+uint8 PUSH_OFF = 35
+uint8 MELTING = 36
+uint8 NO_CONTACT = 37
+# a name that is not in this list
+uint8 UNKNOWN = 255
