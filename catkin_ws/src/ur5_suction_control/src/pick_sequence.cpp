@@ -1,189 +1,8 @@
 #include "ur5_suction_control/pick_sequence.h"
-#include <yaml-cpp/yaml.h>
 #include <cmath>
 #include <stdexcept>
 
 namespace ur5sc {
-
-// ---------------------------------------------------------------- configuration
-namespace {
-YAML::Node need(const YAML::Node& n, const std::string& key, const std::string& path) {
-  if (!n || !n.IsMap() || !n[key]) throw std::runtime_error("config: missing key '" + path + key + "'");
-  return n[key];
-}
-double num(const YAML::Node& n, const std::string& key, const std::string& path) {
-  try {
-    return need(n, key, path).as<double>();
-  } catch (const YAML::Exception&) {
-    throw std::runtime_error("config: '" + path + key + "' must be a number");
-  }
-}
-std::vector<double> vec(const YAML::Node& n, const std::string& key, const std::string& path,
-                        size_t len) {
-  std::vector<double> v;
-  try {
-    v = need(n, key, path).as<std::vector<double>>();
-  } catch (const YAML::Exception&) {
-    throw std::runtime_error("config: '" + path + key + "' must be a list of numbers");
-  }
-  if (v.size() != len)
-    throw std::runtime_error("config: '" + path + key + "' must have " + std::to_string(len) +
-                             " elements, has " + std::to_string(v.size()));
-  return v;
-}
-Eigen::Vector3d v3(const YAML::Node& n, const std::string& key, const std::string& path) {
-  const auto v = vec(n, key, path, 3);
-  return Eigen::Vector3d(v[0], v[1], v[2]);
-}
-JointVector v6(const YAML::Node& n, const std::string& key, const std::string& path) {
-  const auto v = vec(n, key, path, 6);
-  JointVector q;
-  for (int i = 0; i < 6; ++i) q[i] = v[i];
-  return q;
-}
-void positive(double v, const std::string& name) {
-  if (!(v > 0.0) || !std::isfinite(v))
-    throw std::runtime_error("config: '" + name + "' must be > 0 (got " + std::to_string(v) + ")");
-}
-void nonneg(double v, const std::string& name) {
-  if (!(v >= 0.0) || !std::isfinite(v))
-    throw std::runtime_error("config: '" + name + "' must be >= 0 (got " + std::to_string(v) + ")");
-}
-}  // namespace
-
-ControllerConfig loadControllerConfig(const std::string& yaml_path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error("config: cannot read '" + yaml_path + "': " + e.what());
-  }
-  ControllerConfig c;
-  const auto fr = need(root, "frames", "");
-  c.base_frame = need(fr, "base", "frames.").as<std::string>();
-  c.tcp_frame = need(fr, "tcp", "frames.").as<std::string>();
-  c.joint_names = need(root, "joint_names", "").as<std::vector<std::string>>();
-  const auto li = need(root, "limits", "");
-  c.limits.max_velocity = v6(li, "max_joint_velocity", "limits.");
-  c.limits.max_acceleration = v6(li, "max_joint_acceleration", "limits.");
-  c.limits.max_tcp_speed = num(li, "max_tcp_speed", "limits.");
-  c.limits.max_tcp_acceleration = num(li, "max_tcp_acceleration", "limits.");
-  c.limits.sample_time = num(li, "sample_time", "limits.");
-  const auto ik = need(root, "ik", "");
-  c.ik.position_tolerance = num(ik, "position_tolerance", "ik.");
-  c.ik.orientation_tolerance = num(ik, "orientation_tolerance", "ik.");
-  c.ik.refine_iterations = static_cast<int>(num(ik, "refine_iterations", "ik."));
-  c.ik.random_restarts = static_cast<int>(num(ik, "random_restarts", "ik."));
-  c.ik.restart_iterations = static_cast<int>(num(ik, "restart_iterations", "ik."));
-  const auto si = need(root, "singularity", "");
-  c.singularity.min_abs_sin_q5 = num(si, "min_abs_sin_q5", "singularity.");
-  c.singularity.min_abs_sin_q3 = num(si, "min_abs_sin_q3", "singularity.");
-  c.singularity.min_wrist_center_radius = num(si, "min_wrist_center_radius", "singularity.");
-  c.singularity.min_manipulability = num(si, "min_manipulability", "singularity.");
-  const auto co = need(root, "collision", "");
-  c.collision.margin = num(co, "margin", "collision.");
-  c.collision.table_z = num(co, "table_z", "collision.");
-  c.collision.table_exempt_links =
-      need(co, "table_exempt_links", "collision.").as<std::vector<std::string>>();
-  c.collision.path_joint_step = num(co, "path_joint_step", "collision.");
-  const auto boxes = need(co, "boxes", "collision.");
-  for (size_t i = 0; i < boxes.size(); ++i) {
-    const std::string p = "collision.boxes[" + std::to_string(i) + "].";
-    Box b;
-    b.name = need(boxes[i], "name", p).as<std::string>();
-    b.center = v3(boxes[i], "center", p);
-    b.size = v3(boxes[i], "size", p);
-    for (int k = 0; k < 3; ++k) positive(b.size[k], p + "size");
-    c.collision.boxes.push_back(b);
-  }
-  const auto sa = need(root, "safety", "");
-  c.safety.workspace_min = v3(sa, "workspace_min", "safety.");
-  c.safety.workspace_max = v3(sa, "workspace_max", "safety.");
-  c.safety.min_tcp_height = num(sa, "min_tcp_height", "safety.");
-  c.safety.table_z = c.collision.table_z;
-  const auto pk = need(root, "pick", "");
-  c.pick.pregrasp_distance = num(pk, "pregrasp_distance", "pick.");
-  c.pick.push_depth = num(pk, "push_depth", "pick.");
-  c.pick.lift_distance = num(pk, "lift_distance", "pick.");
-  c.pick.line_step = num(pk, "line_step", "pick.");
-  c.pick.max_line_joint_step = num(pk, "max_line_joint_step", "pick.");
-  c.pick.approach_speed = num(pk, "approach_speed", "pick.");
-  c.pick.seal_pressure_threshold = num(pk, "seal_pressure_threshold", "pick.");
-  c.pick.no_seal_pressure = num(pk, "no_seal_pressure", "pick.");
-  c.pick.seal_timeout = num(pk, "seal_timeout", "pick.");
-  c.pick.release_time = num(pk, "release_time", "pick.");
-  c.pick.motion_timeout_factor = num(pk, "motion_timeout_factor", "pick.");
-  if (pk["max_seal_attempts"]) {  // optional; absent = 1, no retry
-    const double v = num(pk, "max_seal_attempts", "pick.");
-    if (v != std::floor(v) || v < 1 || v > 100)
-      throw std::runtime_error("config: 'pick.max_seal_attempts' must be an integer in [1, 100]");
-    c.pick.max_seal_attempts = static_cast<int>(v);
-  }
-  if (pk["max_approach_tilt_deg"])  // optional, default in PickConfig
-    c.pick.max_approach_tilt = num(pk, "max_approach_tilt_deg", "pick.") * M_PI / 180.0;
-  if (pk["max_state_age"]) c.pick.max_state_age = num(pk, "max_state_age", "pick.");
-  c.pick.place_position = v3(pk, "place_position", "pick.");
-  const auto qv = vec(pk, "place_quat_xyzw", "pick.", 4);
-  c.pick.place_orientation = Eigen::Quaterniond(qv[3], qv[0], qv[1], qv[2]);
-  c.pick.home_joints = v6(pk, "home_joints", "pick.");
-  const auto sm = need(root, "sim", "");
-  c.sim.dt = num(sm, "dt", "sim.");
-  c.sim.rise_tau = num(sm, "vacuum_rise_time_constant", "sim.");
-  c.sim.decay_tau = num(sm, "vacuum_decay_time_constant", "sim.");
-  validateConfig(c);
-  return c;
-}
-
-void validateConfig(const ControllerConfig& c) {
-  if (c.joint_names.size() != 6) throw std::runtime_error("config: 'joint_names' must have 6 names");
-  for (int i = 0; i < 6; ++i) {
-    positive(c.limits.max_velocity[i], "limits.max_joint_velocity");
-    positive(c.limits.max_acceleration[i], "limits.max_joint_acceleration");
-  }
-  positive(c.limits.max_tcp_speed, "limits.max_tcp_speed");
-  positive(c.limits.max_tcp_acceleration, "limits.max_tcp_acceleration");
-  positive(c.limits.sample_time, "limits.sample_time");
-  positive(c.ik.position_tolerance, "ik.position_tolerance");
-  positive(c.ik.orientation_tolerance, "ik.orientation_tolerance");
-  nonneg(c.ik.random_restarts, "ik.random_restarts");
-  nonneg(c.singularity.min_abs_sin_q5, "singularity.min_abs_sin_q5");
-  nonneg(c.singularity.min_abs_sin_q3, "singularity.min_abs_sin_q3");
-  nonneg(c.singularity.min_wrist_center_radius, "singularity.min_wrist_center_radius");
-  nonneg(c.singularity.min_manipulability, "singularity.min_manipulability");
-  nonneg(c.collision.margin, "collision.margin");
-  positive(c.collision.path_joint_step, "collision.path_joint_step");
-  for (int i = 0; i < 3; ++i)
-    if (!(c.safety.workspace_min[i] < c.safety.workspace_max[i]))
-      throw std::runtime_error("config: 'safety.workspace_min' must be < 'safety.workspace_max'");
-  positive(c.pick.pregrasp_distance, "pick.pregrasp_distance");
-  nonneg(c.pick.push_depth, "pick.push_depth");
-  positive(c.pick.lift_distance, "pick.lift_distance");
-  positive(c.pick.line_step, "pick.line_step");
-  positive(c.pick.max_line_joint_step, "pick.max_line_joint_step");
-  positive(c.pick.approach_speed, "pick.approach_speed");
-  positive(c.pick.seal_pressure_threshold, "pick.seal_pressure_threshold");
-  nonneg(c.pick.no_seal_pressure, "pick.no_seal_pressure");
-  if (c.pick.no_seal_pressure > c.pick.seal_pressure_threshold)
-    throw std::runtime_error("config: 'pick.no_seal_pressure' must be <= 'pick.seal_pressure_threshold'");
-  positive(c.pick.seal_timeout, "pick.seal_timeout");
-  nonneg(c.pick.release_time, "pick.release_time");
-  if (c.pick.max_seal_attempts < 1 || c.pick.max_seal_attempts > 100)
-    throw std::runtime_error("config: 'pick.max_seal_attempts' must be in [1, 100]");
-  if (!(c.pick.motion_timeout_factor >= 1.0))
-    throw std::runtime_error("config: 'pick.motion_timeout_factor' must be >= 1");
-  if (std::fabs(c.pick.place_orientation.norm() - 1.0) > 1e-3)
-    throw std::runtime_error("config: 'pick.place_quat_xyzw' must be a unit quaternion");
-  if (!(c.pick.max_approach_tilt > 0.0 && c.pick.max_approach_tilt <= M_PI / 2 + 1e-12))
-    throw std::runtime_error("config: 'pick.max_approach_tilt_deg' must be in (0, 90]");
-  const Eigen::Vector3d place_axis = c.pick.place_orientation.normalized().toRotationMatrix().col(2);
-  if (!checkApproachDirection(place_axis, c.pick.max_approach_tilt).ok)
-    throw std::runtime_error("config: 'pick.place_quat_xyzw' points the cup outside 'pick.max_approach_tilt_deg'");
-  if (!(c.pick.max_state_age > 0.0 && c.pick.max_state_age <= 1.0))
-    throw std::runtime_error("config: 'pick.max_state_age' must be in (0, 1] s");
-  positive(c.sim.dt, "sim.dt");
-  positive(c.sim.rise_tau, "sim.vacuum_rise_time_constant");
-  positive(c.sim.decay_tau, "sim.vacuum_decay_time_constant");
-}
 
 // ---------------------------------------------------------------- planning
 PickSequencer::PickSequencer(std::shared_ptr<const RobotModel> model, const ControllerConfig& cfg)
@@ -364,10 +183,14 @@ void PickSequencer::stopCarrying(Backend& b, const VacuumContext& ctx, Status& s
   s.detail += "; vacuum kept ON: the bag may hang on the cup where the arm stopped";
 }
 
+int PickSequencer::contactsAllowed(int requested) const {
+  return requested > 0 ? requested : cfg_.pick.max_seal_attempts;
+}
+
 PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int max_seal_attempts) {
   PickOutcome out;
   const double t0 = b.now();
-  const int max_contacts = max_seal_attempts > 0 ? max_seal_attempts : cfg_.pick.max_seal_attempts;
+  const int max_contacts = contactsAllowed(max_seal_attempts);
   if (grasps.empty()) {
     out.cause = "invalid_input";
     out.detail = "no grasp pose given";
@@ -466,7 +289,7 @@ PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int 
     const double tw = b.now();
     double p = b.vacuumPressure();
     while (p < pc.seal_pressure_threshold && b.now() - tw < pc.seal_timeout) {
-      b.wait(std::min(cfg_.sim.dt, pc.seal_timeout - (b.now() - tw) + 1e-9));
+      b.wait(std::min(b.pollPeriod(), pc.seal_timeout - (b.now() - tw) + 1e-9));
       p = b.vacuumPressure();
     }
     JointVector q_seal;

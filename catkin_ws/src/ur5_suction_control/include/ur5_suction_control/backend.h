@@ -49,6 +49,8 @@ class Backend {
   virtual Status setVacuum(bool on, const VacuumContext& ctx) = 0;
   virtual double vacuumPressure() = 0;  // Pa below ambient
   virtual void wait(double seconds) = 0;
+  // s between fresh readings of the state and the vacuum: the step of the seal poll.
+  virtual double pollPeriod() const = 0;
   virtual double now() = 0;
   // Extra information for a failure report (e.g. the oracle's cause); may be "".
   virtual std::string diagnosis() { return ""; }

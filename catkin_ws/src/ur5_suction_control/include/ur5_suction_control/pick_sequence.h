@@ -7,55 +7,10 @@
 #include <memory>
 #include "ur5_suction_control/backend.h"
 #include "ur5_suction_control/checks.h"
+#include "ur5_suction_control/config.h"
 #include "ur5_suction_control/ik_solver.h"
 
 namespace ur5sc {
-
-struct PickConfig {
-  double pregrasp_distance = 0.10;
-  double push_depth = 0.01;
-  double lift_distance = 0.15;
-  double line_step = 0.004;
-  double max_line_joint_step = 0.15;
-  double approach_speed = 0.05;
-  double seal_pressure_threshold = 30000.0;
-  double no_seal_pressure = 5000.0;
-  double seal_timeout = 1.0;
-  double release_time = 0.5;
-  double motion_timeout_factor = 1.5;
-  // Seal feedback: contacts allowed per pick. When the seal is not formed in
-  // time the arm retreats and the next candidate is tried, up to this many contacts.
-  // 1 = no retry. YAML key pick.max_seal_attempts, optional.
-  int max_seal_attempts = 1;
-  // Cup axis within this cone of straight down (rad; YAML pick.max_approach_tilt_deg,
-  // optional, 60 deg). Every sealed grasp of the committed experiment was within 45 deg.
-  double max_approach_tilt = 60.0 * M_PI / 180.0;
-  // Robot state older than this (s) is not planned or moved from, and a motion stops
-  // when its state gets older (YAML pick.max_state_age, optional).
-  double max_state_age = 0.25;
-  Eigen::Vector3d place_position{0.0, -0.55, 0.35};
-  Eigen::Quaterniond place_orientation{0.0, 1.0, 0.0, 0.0};  // (w, x, y, z)
-  JointVector home_joints;
-  PickConfig() { home_joints << 2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0; }
-};
-
-struct ControllerConfig {
-  std::string base_frame = "base_link", tcp_frame = "suction_cup";
-  std::vector<std::string> joint_names;
-  TrajectoryLimits limits;
-  IkConfig ik;
-  SingularityConfig singularity;
-  CollisionConfig collision;
-  SafetyConfig safety;
-  PickConfig pick;
-  struct {
-    double dt = 0.008, rise_tau = 0.08, decay_tau = 0.05;
-  } sim;
-};
-// Reads config/controller.yaml; throws std::runtime_error naming the bad/missing key.
-ControllerConfig loadControllerConfig(const std::string& yaml_path);
-// Range checks; throws naming the parameter.
-void validateConfig(const ControllerConfig& cfg);
 
 struct PickPlan {
   Pose grasp, pregrasp, pushed, lifted, place;
@@ -99,6 +54,9 @@ class PickSequencer {
   // the arm retreats and the remaining grasps are tried the same way.
   // max_seal_attempts <= 0: the config's pick.max_seal_attempts.
   PickOutcome run(const std::vector<Pose>& grasps, Backend& backend, int max_seal_attempts = 0);
+  // The one place max_seal_attempts is resolved: a request's value > 0, else the config's
+  // (the YAML key, overridden once at start-up by the node's ~max_seal_attempts).
+  int contactsAllowed(int requested) const;
   // Called with each trajectory just before it is executed (for publishing).
   std::function<void(const Trajectory&)> on_trajectory;
   // Called on vacuum command changes (for publishing the suction command).

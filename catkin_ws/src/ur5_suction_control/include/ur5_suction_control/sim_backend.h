@@ -42,6 +42,7 @@ class SimBackend : public Backend {
   double vacuumPressure() override { return pressure_; }
   void wait(double seconds) override;
   double now() override { return t_; }
+  double pollPeriod() const override { return cfg_.dt; }
   std::string diagnosis() override;
   std::string sealVerdictCause() override { return answer_.ok ? answer_.cause : ""; }
   void setJoints(const JointVector& q) { q_ = q; qd_.setZero(); }

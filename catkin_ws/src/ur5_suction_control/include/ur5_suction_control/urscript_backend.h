@@ -45,6 +45,7 @@ struct UrScriptConfig {
   double state_timeout = 1.0;               // s without a packet = link down (reconnect)
   double max_state_age = 0.25;              // s, default bound for execute()
   double max_abs_joint = 2.0 * M_PI + 0.05; // rad, UR5 hardware range (+-360 deg)
+  double state_period = 0.008;              // s, real-time packet period (CB3: 125 Hz)
 };
 
 class UrScriptBackend : public Backend {
@@ -60,6 +61,7 @@ class UrScriptBackend : public Backend {
   double vacuumPressure() override;
   void wait(double seconds) override;
   double now() override;
+  double pollPeriod() const override { return cfg_.state_period; }
   int reconnects() const { return reconnects_.load(); }        // state + script links
   int rejectedPackets() const { return rejected_.load(); }
   Status sendScript(const std::string& body);  // wraps body in def ... end

@@ -125,10 +125,12 @@ class ControllerNode {
     cfg_.pick.max_approach_tilt =
         param<double>(pnh, "max_approach_tilt_deg", cfg_.pick.max_approach_tilt * 180.0 / M_PI) * M_PI / 180.0;
     cfg_.pick.max_state_age = param<double>(pnh, "max_state_age", cfg_.pick.max_state_age);
+    cfg_.pick.max_seal_attempts = param<int>(pnh, "max_seal_attempts", cfg_.pick.max_seal_attempts);
     try {
       validateConfig(cfg_);
     } catch (const std::exception& e) {
-      fatal(std::string(e.what()) + " (~max_approach_tilt_deg and ~max_state_age override these pick.* keys)");
+      fatal(std::string(e.what()) +
+            " (~max_approach_tilt_deg, ~max_state_age and ~max_seal_attempts override these pick.* keys)");
     }
     backend_name_ = param<std::string>(pnh, "backend", "sim");
     if (backend_name_ != "sim" && backend_name_ != "urscript")
@@ -143,9 +145,6 @@ class ControllerNode {
     oracle_timeout_ = param<double>(pnh, "oracle_timeout", 5.0);
     if (!(oracle_timeout_ > 0.0)) badParam("oracle_timeout", "must be > 0 s");
     scene_id_ = param<std::string>(pnh, "scene_id", "");
-    // Seal feedback: contacts per pick; default = config pick.max_seal_attempts (1).
-    max_seal_attempts_ = param<int>(pnh, "max_seal_attempts", cfg_.pick.max_seal_attempts);
-    if (max_seal_attempts_ < 1 || max_seal_attempts_ > 100) badParam("max_seal_attempts", "must be in [1, 100]");
     std::vector<double> q0;
     if (pnh.getParam("initial_joints", q0)) {
       if (q0.size() != 6) badParam("initial_joints", "must have 6 values (rad)");
@@ -354,7 +353,7 @@ class ControllerNode {
     }
     sim_wall0_ = ros::WallTime::now();
     sim_t0_ = backend_->now();
-    const PickOutcome o = seq_->run(grasps, *backend_, max_seal_attempts > 0 ? max_seal_attempts : max_seal_attempts_);
+    const PickOutcome o = seq_->run(grasps, *backend_, max_seal_attempts);  // 0: the node's setting
     if (attempts != nullptr) {
       for (const auto& a : o.records) {
         bag_msgs::PickAttempt m;
@@ -454,7 +453,6 @@ class ControllerNode {
   ros::Publisher pub_js_, pub_traj_, pub_suction_, pub_pressure_, pub_result_, pub_tcp_;
   ros::Subscriber sub_grasp_;
   ros::ServiceServer srv_pick_, srv_pick_ranked_;
-  int max_seal_attempts_ = 1;
   ros::WallTimer timer_;
   std::atomic<bool> busy_{false};
   std::mutex disp_mu_, pub_mu_;
