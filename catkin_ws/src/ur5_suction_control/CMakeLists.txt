@@ -49,7 +49,7 @@ configure_file(src/cause_table.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/caus
 # ---- ROS-free core: KDL + urdfdom + Eigen + yaml-cpp (+ POSIX sockets for URScript)
 add_library(${PROJECT_NAME}_core
   src/causes.cpp src/config.cpp src/types.cpp src/ur_dh.cpp src/robot_model.cpp src/ik_solver.cpp src/checks.cpp
-  src/trajectory.cpp src/sim_backend.cpp src/pick_sequence.cpp src/urscript_backend.cpp)
+  src/trajectory.cpp src/sim_backend.cpp src/pick_sequence.cpp src/pick_run.cpp src/pick_states.cpp src/urscript_backend.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include
   ${EIGEN3_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 target_include_directories(${PROJECT_NAME}_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -94,6 +94,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_readme_parameters PRIVATE UR5SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   catkin_add_gtest(test_config test/test_config.cpp test/gtest_main.cpp)
   target_link_libraries(test_config ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_pick_states test/test_pick_states.cpp test/gtest_main.cpp)
+  target_link_libraries(test_pick_states ${PROJECT_NAME}_core)
   catkin_add_gtest(test_causes test/test_causes.cpp test/gtest_main.cpp)
   target_link_libraries(test_causes ${PROJECT_NAME}_core)
   target_compile_definitions(test_causes PRIVATE UR5SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,4 +1,5 @@
 #include "ur5_suction_control/pick_sequence.h"
+#include "ur5_suction_control/pick_run.h"
 #include <cmath>
 #include <stdexcept>
 
@@ -188,180 +189,14 @@ int PickSequencer::contactsAllowed(int requested) const {
 }
 
 PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int max_seal_attempts) {
-  PickOutcome out;
-  const double t0 = b.now();
-  const int max_contacts = contactsAllowed(max_seal_attempts);
   if (grasps.empty()) {
+    PickOutcome out;
     out.cause = "invalid_input";
     out.detail = "no grasp pose given";
     out.failed_step = "input";
     return out;
   }
-  const PickConfig& pc = cfg_.pick;
-  auto record = [&](int index, const std::string& step, const Status& st, bool contact, double pressure,
-                    double start) {
-    AttemptRecord a;
-    a.grasp_index = index;
-    a.step = step;
-    a.cause = st.ok ? "" : st.cause;
-    a.detail = st.detail;
-    a.contact = contact;
-    if (contact) a.oracle_cause = b.sealVerdictCause();
-    a.vacuum_pressure = pressure;
-    a.start_time = start - t0;
-    a.end_time = b.now() - t0;
-    out.records.push_back(a);
-  };
-  auto fail = [&](const Status& st, const std::string& stp) {
-    out.success = false;
-    out.cause = st.cause;
-    out.failed_step = stp;
-    out.detail = "step=" + stp + ": " + st.detail;
-    const std::string diag = b.diagnosis();
-    if (!diag.empty()) out.detail += " [" + diag + "]";
-    out.oracle_cause = b.sealVerdictCause();
-    if (out.seal_attempts > 1) {
-      out.detail += "; " + std::to_string(out.seal_attempts) + " seal attempts:";
-      for (const auto& a : out.records)
-        if (a.contact) out.detail += " grasp " + std::to_string(a.grasp_index) + " " + a.cause + ";";
-    }
-    out.cycle_time = b.now() - t0;
-    return out;
-  };
-  std::size_t next = 0;
-  Status last_seal_failure;
-  while (true) {
-    // Plan the first grasp from `next` on that plans, from where the arm is now.
-    PickPlan plan;
-    Status s;
-    std::string step;
-    JointVector q0;
-    if (!(s = currentState(b, q0)).ok) return fail(s, "state");
-    std::string details;
-    out.grasp_index = -1;
-    for (std::size_t i = next; i < grasps.size(); ++i) {
-      ++out.attempts;
-      const double ts = b.now();
-      s = this->plan(grasps[i], q0, plan, step);
-      if (s.ok) {
-        out.grasp_index = static_cast<int>(i);
-        break;
-      }
-      record(static_cast<int>(i), step, s, false, 0.0, ts);
-      details += (details.empty() ? "" : "; ") + std::string("grasp ") + std::to_string(i) +
-                 ": step=" + step + ": " + s.detail;
-    }
-    if (out.grasp_index < 0) {
-      if (out.seal_attempts > 0) {  // retries ran out of plannable candidates: report the seal
-        Status f = last_seal_failure;
-        f.detail += "; no further candidate could be planned (" + details + ")";
-        return fail(f, "seal");
-      }
-      out.cause = s.cause;
-      out.failed_step = step;
-      out.detail = details;
-      return out;
-    }
-    const int gi = out.grasp_index;
-    const double t_attempt = b.now();
-    ExecOptions plain;
-    out.moved = true;
-    if (!(s = exec(b, plan.to_pregrasp, plain)).ok) {
-      record(gi, "pre_grasp", s, false, 0.0, t_attempt);
-      return fail(s, "pre_grasp");
-    }
-    if (!(s = exec(b, plan.approach_line, plain)).ok) {
-      record(gi, "approach", s, false, 0.0, t_attempt);
-      return fail(s, "approach");
-    }
-    VacuumContext ctx;
-    ctx.cup_center = plan.grasp.translation();
-    ctx.approach = plan.approach;
-    ctx.push_depth = pc.push_depth;
-    ctx.transport_time = plan.lift_line.duration() + plan.to_place.duration();
-    if (on_vacuum) on_vacuum(true);
-    ++out.seal_attempts;
-    if (!(s = b.setVacuum(true, ctx)).ok) {
-      record(gi, "vacuum_on", s, true, 0.0, t_attempt);
-      return fail(s, "vacuum_on");
-    }
-    // Seal wait.
-    const double tw = b.now();
-    double p = b.vacuumPressure();
-    while (p < pc.seal_pressure_threshold && b.now() - tw < pc.seal_timeout) {
-      b.wait(std::min(b.pollPeriod(), pc.seal_timeout - (b.now() - tw) + 1e-9));
-      p = b.vacuumPressure();
-    }
-    JointVector q_seal;
-    if (!(s = currentState(b, q_seal)).ok) {
-      // The pressure reading is not current either. The bag still lies on the table, so
-      // releasing here drops nothing; the arm stays where it is.
-      if (on_vacuum) on_vacuum(false);
-      b.setVacuum(false, ctx);
-      record(gi, "seal", s, true, p, t_attempt);
-      return fail(s, "seal");
-    }
-    if (p < pc.seal_pressure_threshold) {
-      const std::string diag = b.diagnosis();
-      if (on_vacuum) on_vacuum(false);
-      b.setVacuum(false, ctx);
-      const Status r = exec(b, plan.retreat_line, plain);  // back off the bag
-      Status f = p < pc.no_seal_pressure
-                     ? Status::Fail("no_seal", "vacuum pressure " + std::to_string(p) +
-                                                   " Pa after " + std::to_string(pc.seal_timeout) +
-                                                   " s (no seal below " +
-                                                   std::to_string(pc.no_seal_pressure) + " Pa)")
-                     : Status::Fail("timeout", "vacuum pressure " + std::to_string(p) +
-                                                   " Pa did not reach the seal threshold " +
-                                                   std::to_string(pc.seal_pressure_threshold) +
-                                                   " Pa within " + std::to_string(pc.seal_timeout) + " s");
-      if (!r.ok) f.detail += "; retreat failed: " + r.cause + " " + r.detail;
-      Status recorded = f;
-      if (!diag.empty()) recorded.detail += " [" + diag + "]";
-      record(gi, "seal", recorded, true, p, t_attempt);
-      if (r.ok && out.seal_attempts < max_contacts && static_cast<std::size_t>(gi) + 1 < grasps.size()) {
-        last_seal_failure = f;
-        next = static_cast<std::size_t>(gi) + 1;
-        continue;  // seal feedback: the next candidate
-      }
-      return fail(f, "seal");
-    }
-    ExecOptions monitored;
-    monitored.monitor_vacuum = true;
-    monitored.min_pressure = pc.seal_pressure_threshold;
-    monitored.starts_lift = true;
-    monitored.holding = true;
-    if (!(s = exec(b, plan.lift_line, monitored)).ok) {
-      stopCarrying(b, ctx, s);
-      record(gi, "lift", s, true, p, t_attempt);
-      return fail(s, "lift");
-    }
-    monitored.starts_lift = false;
-    if (!(s = exec(b, plan.to_place, monitored)).ok) {
-      stopCarrying(b, ctx, s);
-      record(gi, "place", s, true, p, t_attempt);
-      return fail(s, "place");
-    }
-    if (on_vacuum) on_vacuum(false);
-    if (!(s = b.setVacuum(false, ctx)).ok) {
-      record(gi, "release", s, true, p, t_attempt);
-      return fail(s, "release");
-    }
-    b.wait(pc.release_time);
-    if (!(s = exec(b, plan.to_home, plain)).ok) {
-      record(gi, "home", s, true, p, t_attempt);
-      return fail(s, "home");
-    }
-    record(gi, "", Status::Ok(), true, p, t_attempt);
-    out.success = true;
-    out.cause.clear();
-    out.failed_step.clear();
-    out.detail = "picked with grasp " + std::to_string(out.grasp_index) + " of " +
-                 std::to_string(grasps.size());
-    if (out.seal_attempts > 1) out.detail += " after " + std::to_string(out.seal_attempts - 1) + " failed seal(s)";
-    out.cycle_time = b.now() - t0;
-    return out;
-  }
+  return PickRun(*this, grasps, b, contactsAllowed(max_seal_attempts)).run();
 }
 
 }  // namespace ur5sc

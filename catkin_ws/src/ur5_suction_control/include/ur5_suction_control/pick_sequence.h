@@ -43,6 +43,8 @@ struct PickOutcome {
   std::vector<AttemptRecord> records;  // every candidate tried, in order
 };
 
+class PickRun;
+
 class PickSequencer {
  public:
   PickSequencer(std::shared_ptr<const RobotModel> model, const ControllerConfig& cfg);
@@ -67,6 +69,7 @@ class PickSequencer {
   const SafetyEnvelope& safety() const { return safety_; }
 
  private:
+  friend class PickRun;  // the states of one pick execute through exec() and the state gate
   Status planPlaceAndHome(PickPlan& p, std::string& step);
   Status planJointMove(const std::string& name, const JointVector& from, const Pose& target,
                        Trajectory& out, JointVector& q_end);

@@ -1,0 +1,46 @@
+// One pick run by PickSequencer::run: the context the states of pick_states.h share,
+// and one handler per state. Internal to the core; the tests drive it through run().
+#pragma once
+#include "ur5_suction_control/pick_sequence.h"
+#include "ur5_suction_control/pick_states.h"
+
+namespace ur5sc {
+
+class PickRun {
+ public:
+  PickRun(PickSequencer& seq, const std::vector<Pose>& grasps, Backend& b, int max_contacts);
+  PickOutcome run();
+
+ private:
+  PickEvent handle(PickState s);
+  PickEvent planNext();
+  PickEvent move(const Trajectory& tr, const ExecOptions& opts, const std::string& step, bool contact);
+  PickEvent vacuumOn();
+  PickEvent sealWait();
+  PickEvent retreat();
+  PickEvent carry(const Trajectory& tr, bool starts_lift, const std::string& step);
+  PickEvent release();
+  PickEvent home();
+  void succeed();
+  PickEvent fail(const Status& st, const std::string& step);
+  PickEvent failAttempt(const Status& s, const std::string& step, bool contact, double pressure);
+  void record(int index, const std::string& step, const Status& st, bool contact, double pressure,
+              double start);
+  void setVacuum(bool on);  // tells the listener; switching off also tells the backend
+  Status sealFailure() const;
+
+  PickSequencer& seq_;
+  const PickConfig& pc_;
+  const std::vector<Pose>& grasps_;
+  Backend& b_;
+  const int max_contacts_;
+  const double t0_;
+  PickOutcome out_;
+  PickPlan plan_;
+  VacuumContext ctx_;
+  double t_attempt_ = 0.0, pressure_ = 0.0;
+  std::size_t next_ = 0;
+  Status last_seal_failure_;
+};
+
+}  // namespace ur5sc
