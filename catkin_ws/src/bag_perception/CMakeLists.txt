@@ -10,10 +10,11 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib sensor_msgs geometry_msgs std_msgs message_filters
-  pcl_conversions tf2 tf2_ros tf2_geometry_msgs bag_msgs)
+  pcl_conversions tf2 tf2_ros tf2_geometry_msgs bag_msgs rosbag_storage)
 find_package(PCL REQUIRED COMPONENTS common io search kdtree features filters sample_consensus segmentation)
 find_package(Eigen3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(PNG REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -35,10 +36,11 @@ add_library(bag_perception_core
   src/core/parameters.cpp
   src/core/report.cpp
   src/core/input_checks.cpp
-  src/core/pcd_guard.cpp)
-target_include_directories(bag_perception_core PUBLIC include ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+  src/core/pcd_guard.cpp
+  src/core/stream.cpp)
+target_include_directories(bag_perception_core PUBLIC include ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${PNG_INCLUDE_DIRS})
 target_compile_definitions(bag_perception_core PUBLIC ${PCL_DEFINITIONS})
-target_link_libraries(bag_perception_core PUBLIC ${PCL_LIBRARIES} nlohmann_json::nlohmann_json)
+target_link_libraries(bag_perception_core PUBLIC ${PCL_LIBRARIES} nlohmann_json::nlohmann_json ${PNG_LIBRARIES})
 
 add_executable(grasp_cli src/tools/grasp_cli.cpp)
 target_link_libraries(grasp_cli bag_perception_core)
@@ -51,7 +53,9 @@ add_library(bag_perception_nodelets
   src/ros/conversions.cpp
   src/ros/ros_parameters.cpp
   src/ros/preprocess_nodelet.cpp
-  src/ros/grasp_nodelet.cpp)
+  src/ros/grasp_nodelet.cpp
+  src/ros/cloud_replay_nodelet.cpp
+  src/ros/stream_tracer_nodelet.cpp)
 target_include_directories(bag_perception_nodelets PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(bag_perception_nodelets bag_perception_core ${catkin_LIBRARIES})
 add_dependencies(bag_perception_nodelets ${catkin_EXPORTED_TARGETS})
@@ -76,7 +80,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_box_grasp.cpp
     test/test_parameters.cpp
     test/test_seal_aware.cpp
-    test/test_fusion.cpp)
+    test/test_fusion.cpp
+    test/test_stream.cpp)
   target_link_libraries(test_core bag_perception_core)
   target_compile_definitions(test_core PRIVATE
     BAGPICK_DEFAULT_REAL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/real"

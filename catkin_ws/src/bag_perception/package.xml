@@ -20,6 +20,8 @@
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>bag_msgs</depend>
+  <depend>rosbag_storage</depend>
+  <depend>libpng-dev</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
   <test_depend>rostest</test_depend>

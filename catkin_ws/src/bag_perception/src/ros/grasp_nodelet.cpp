@@ -26,6 +26,7 @@
 #include "bag_perception/grasp.h"
 #include "bag_perception/ros/conversions.h"
 #include "bag_perception/ros/ros_parameters.h"
+#include "bag_perception/ros/trace.h"
 
 namespace bag_perception {
 
@@ -50,6 +51,7 @@ class GraspNodelet : public nodelet::Nodelet {
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     candidates_pub_ = pnh.advertise<bag_msgs::GraspCandidates>("candidates", 1);
     pose_pub_ = pnh.advertise<geometry_msgs::PoseStamped>("grasp_pose", 1);
+    trace_pub_ = nh.advertise<bag_msgs::StageTrace>("perception_trace", 100);
     if (config_.grasp.strategy == Strategy::kSealAware) {
       seal_pub_ = pnh.advertise<bag_msgs::SealAwareCandidates>("seal_terms", 1);
     }
@@ -101,10 +103,11 @@ class GraspNodelet : public nodelet::Nodelet {
   }
 
   void onBagCloud(const Cloud2::ConstPtr& cloud_msg, const Plane::ConstPtr& table_msg) {
+    FrameTrace trace(trace_pub_, getName());
     const std::string bad = checkCloudMessage(*cloud_msg);
-    if (!bad.empty()) return log_->error("malformed_cloud", bad + "; dropped");
+    if (!bad.empty()) return refuse(&trace, cloud_msg->header, "malformed_cloud", bad + "; dropped");
     const std::string bad_table = checkPlaneMessage(*table_msg);
-    if (!bad_table.empty()) return log_->error("malformed_table", bad_table + "; dropped");
+    if (!bad_table.empty()) return refuse(&trace, cloud_msg->header, "malformed_table", bad_table + "; dropped");
     try {
       const BoxPrior* prior = nullptr;
       BoxPrior found;
@@ -120,13 +123,23 @@ class GraspNodelet : public nodelet::Nodelet {
           NODELET_INFO_THROTTLE(5.0, "seal_aware: no detector box for this frame; using the cloud alone");
         }
       }
-      const GraspResult result = computeCloudGrasps(toCloud(*cloud_msg), fromMsg(*table_msg), config_.grasp, prior);
-      if (publish(result.candidates, cloud_msg->header) && config_.grasp.strategy == Strategy::kSealAware) {
-        publishTerms(result.seal_terms, cloud_msg->header);
-      }
+      const Cloud::Ptr cloud = toCloud(*cloud_msg);
+      trace.step("to_cloud");
+      const GraspResult result = computeCloudGrasps(cloud, fromMsg(*table_msg), config_.grasp, prior);
+      trace.step("grasp");
+      const bool sent = publish(result.candidates, cloud_msg->header);
+      if (sent && config_.grasp.strategy == Strategy::kSealAware) publishTerms(result.seal_terms, cloud_msg->header);
+      trace.step("tf_publish");
+      trace.finish(cloud_msg->header, sent ? "pose" : "missing_tf");
     } catch (const PerceptionError& e) {
-      log_->error(toString(e.code()), std::string(e.what()) + "; no pose published");
+      refuse(&trace, cloud_msg->header, toString(e.code()), std::string(e.what()) + "; no pose published");
     }
+  }
+
+  // Logs the cause (throttled) and traces the frame as answered by it.
+  void refuse(FrameTrace* trace, const std_msgs::Header& header, const std::string& cause, const std::string& what) {
+    log_->error(cause, what);
+    trace->finish(header, cause);
   }
 
   // The most probable box at or above min_box_probability; null when there is none.
@@ -141,21 +154,27 @@ class GraspNodelet : public nodelet::Nodelet {
   }
 
   void onCloudAndBoxes(const Cloud2::ConstPtr& cloud_msg, const Boxes::ConstPtr& boxes_msg) {
+    FrameTrace trace(trace_pub_, getName());
     const std::string bad_boxes = checkBoxesMessage(*boxes_msg);
-    if (!bad_boxes.empty()) return log_->error("malformed_boxes", bad_boxes + "; dropped");
+    if (!bad_boxes.empty()) return refuse(&trace, cloud_msg->header, "malformed_boxes", bad_boxes + "; dropped");
     const bag_msgs::BoundingBox* best = mostProbableBox(*boxes_msg);
     if (best == nullptr) {
       NODELET_INFO_THROTTLE(5.0, "no bag box above min_box_probability; no pose published");
-      return;
+      return trace.finish(cloud_msg->header, "no_box");
     }
     const std::string bad = checkCloudMessage(*cloud_msg);
-    if (!bad.empty()) return log_->error("malformed_cloud", bad + "; dropped");
+    if (!bad.empty()) return refuse(&trace, cloud_msg->header, "malformed_cloud", bad + "; dropped");
     try {
       const PixelBox box = toPixelBox(detectionBox(*best));
-      const BoxGraspResult result = boxCentreGrasp(*toCloud(*cloud_msg), box, config_.grasp.box);
-      publish({result.candidate}, cloud_msg->header);
+      const Cloud::Ptr cloud = toCloud(*cloud_msg);
+      trace.step("to_cloud");
+      const BoxGraspResult result = boxCentreGrasp(*cloud, box, config_.grasp.box);
+      trace.step("grasp");
+      const bool sent = publish({result.candidate}, cloud_msg->header);
+      trace.step("tf_publish");
+      trace.finish(cloud_msg->header, sent ? "pose" : "missing_tf");
     } catch (const PerceptionError& e) {
-      log_->error(toString(e.code()), std::string(e.what()) + "; no pose published");
+      refuse(&trace, cloud_msg->header, toString(e.code()), std::string(e.what()) + "; no pose published");
     }
   }
 
@@ -242,7 +261,7 @@ class GraspNodelet : public nodelet::Nodelet {
   message_filters::Subscriber<Boxes> boxes_sub_;
   std::unique_ptr<CloudPlaneSync> plane_sync_;
   std::unique_ptr<CloudBoxSync> box_sync_;
-  ros::Publisher candidates_pub_, pose_pub_;
+  ros::Publisher candidates_pub_, pose_pub_, trace_pub_;
 };
 
 }  // namespace bag_perception

@@ -20,6 +20,7 @@
 #include "bag_perception/preprocess.h"
 #include "bag_perception/ros/conversions.h"
 #include "bag_perception/ros/ros_parameters.h"
+#include "bag_perception/ros/trace.h"
 
 namespace bag_perception {
 
@@ -41,6 +42,7 @@ class PreprocessNodelet : public nodelet::Nodelet {
     fusion_ = std::make_unique<TemporalFusion>(config_.fusion);
     bag_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("bag_cloud", 1);
     table_pub_ = pnh.advertise<bag_msgs::PlaneCoefficients>("table", 1);
+    trace_pub_ = nh.advertise<bag_msgs::StageTrace>("perception_trace", 100);
     cloud_sub_ = nh.subscribe("camera/depth/color/points", 1, &PreprocessNodelet::onCloud, this);
     // Multi-bag picking: a task node passes over a bag that would not seal.
     exclude_sub_ = pnh.subscribe("exclude", 10, &PreprocessNodelet::onExclude, this);
@@ -85,26 +87,32 @@ class PreprocessNodelet : public nodelet::Nodelet {
   }
 
   void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
+    FrameTrace trace(trace_pub_, getName());
     const std::string bad = checkCloudMessage(*msg);
     if (!bad.empty()) {
       log_->error("malformed_cloud", bad + "; dropped");
-      return;
+      return trace.finish(msg->header, "malformed_cloud");
     }
     try {
       Cloud::Ptr cloud = toCloud(*msg);
+      trace.step("to_cloud");
       // Depth fusion over the last fusion_frames organized clouds (1 = off).
       if (config_.fusion.frames > 1 && cloud->isOrganized()) cloud = fusion_->push(cloud);
       PreprocessConfig config = config_.preprocess;
       config.exclude_points = excludedIn(msg->header.frame_id);
       const PreprocessResult result = preprocess(*cloud, config);
+      trace.step("preprocess");
       sensor_msgs::PointCloud2Ptr out(new sensor_msgs::PointCloud2);
       pcl::toROSMsg(*result.bag_cloud, *out);
       out->header = msg->header;
       // Both carry the input's stamp, so the Grasp nodelet can pair them exactly.
       table_pub_.publish(boost::make_shared<bag_msgs::PlaneCoefficients>(toMsg(result.table, msg->header)));
       bag_pub_.publish(out);
+      trace.step("publish");
+      trace.finish(msg->header, "published");
     } catch (const PerceptionError& e) {
       log_->error(toString(e.code()), std::string(e.what()) + "; nothing published");
+      trace.finish(msg->header, toString(e.code()));
     }
   }
 
@@ -116,7 +124,7 @@ class PreprocessNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::mutex exclude_mutex_;
   std::vector<geometry_msgs::PointStamped> excluded_;
-  ros::Publisher bag_pub_, table_pub_;
+  ros::Publisher bag_pub_, table_pub_, trace_pub_;
 };
 
 }  // namespace bag_perception
