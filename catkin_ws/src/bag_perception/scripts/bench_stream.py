@@ -178,10 +178,26 @@ def perception_nodelets(ps, manager):
         load(ps, manager, "bag_perception/Grasp", node, f"_strategy:={strategy}", *remap)
 
 
-def start_common(ps, report, warmup):
+def camera_tf_args(frames_dir):
+    """`x y z qx qy qz qw parent child` of base_link -> optical frame, from a frame's JSON
+    (the pose bag_sim rendered the frames with)."""
+    import numpy as np
+    cam = json.loads(next(Path(frames_dir).glob("*.json")).read_text())["camera"]
+    T = np.array(cam["T_base_optical"])
+    R, t = T[:3, :3], T[:3, 3]
+    w = np.sqrt(max(0.0, 1.0 + np.trace(R))) / 2.0
+    if w > 1e-6:
+        q = [(R[2, 1] - R[1, 2]) / (4 * w), (R[0, 2] - R[2, 0]) / (4 * w), (R[1, 0] - R[0, 1]) / (4 * w), w]
+    else:  # a half turn: the axis from the largest diagonal entry
+        i = int(np.argmax(np.diag(R)))
+        axis = np.sqrt(np.maximum(0.0, (np.diag(R) + 1.0) / 2.0)) * np.sign(R[i] + (np.arange(3) == i))
+        q = [*axis, 0.0]
+    return [f"{v:.9f}" for v in (*t, *q)] + ["base_link", cam["frame_id"]]
+
+
+def start_common(ps, report, warmup, frames_dir):
     ps.start_master()
-    calib = REPO / "catkin_ws/src/bag_sim/config/camera_extrinsics.yaml"
-    ps.spawn("static_tf", ["rosrun", "bag_perception", "static_tf_publisher", f"_calibration:={calib}"])
+    ps.spawn("static_tf", ["rosrun", "bag_perception", "static_tf_publisher", *camera_tf_args(frames_dir)])
     ps.spawn("manager", ["rosrun", "nodelet", "nodelet", "manager", "__name:=perception_manager"], cpu=MANAGER_CPU)
     load(ps, "perception_manager", "bag_perception/StreamTracer", "tracer", f"_report:={report}",
          f"_warmup:={warmup}")
@@ -199,15 +215,15 @@ def run_config(name, args, out_dir, frames, warmup, rss_log=None):
         if name == "anchor_pcl_ros":
             start_anchor_pcl_ros(ps, report, warmup)
         elif name == "anchor_ours":
-            start_common(ps, report, warmup)
+            start_common(ps, report, warmup, args.frames_dir)
             load(ps, "perception_manager", "bag_perception/Preprocess", "preprocess", "_keep_nearest_fraction:=1.0")
         else:
-            start_common(ps, report, warmup)
+            start_common(ps, report, warmup, args.frames_dir)
             perception_nodelets(ps, "perception_manager")
             ps.spawn("detector", ["rosrun", "bag_detector_py", "detector_node", "__ns:=bag_detector",
                                   "camera/color/image_raw:=/camera/color/image_raw"], cpu=OTHER_CPU)
             wait_for_subscriber("/camera/color/image_raw", "bag_detector")
-        wait_for_subscriber("/perception_trace", "tracer", 60)
+        wait_for_subscriber("/perception_trace", "perception_manager", 60)
         if name == "cross_process":
             ps.spawn("replay", ["rosrun", "nodelet", "nodelet", "standalone", "bag_perception/CloudReplay",
                                 "__name:=replay", *replay], cpu=OTHER_CPU)
@@ -226,9 +242,8 @@ def run_config(name, args, out_dir, frames, warmup, rss_log=None):
         summary = json.loads(report.read_text())
     finally:
         ps.stop()
-    published = max(1, summary["published"])
-    summary["process_cpu_ms_per_frame"] = {n: 1000.0 * c / (published * wall / max(wall, measured))
-                                           for n, c in cpu.items()}
+    # Frames published while CPU was measured: the rate times the measured wall time.
+    summary["process_cpu_ms_per_frame"] = {n: 1000.0 * c / (args.rate * wall) for n, c in cpu.items()}
     summary["process_cpu_share"] = {n: c / wall for n, c in cpu.items()}
     summary["dead"] = dead
     return summary
@@ -276,3 +291,160 @@ def core_times(args, out_dir):
                       and abs(r.get("keep_nearest_fraction", 0.25) - keep) < 1e-6)
         med[key] = vals[len(vals) // 2] if vals else float("nan")
     return med
+
+
+# ---------------------------------------------------------------- reports
+def fmt(v, digits=1):
+    return "–" if v is None or v != v else f"{v:.{digits}f}"
+
+
+def strategy_rows(summary, core):
+    rows = []
+    stages = summary.get("stages", {})
+    settled = summary.get("settled", 0)
+    for label, node, strategy, pre in STRATEGIES:
+        s = stages.get(f"/{node}")
+        if not s:
+            rows.append(f"| {label} | 0 | {settled} | – | – | – | – | – |")
+            continue
+        pre_s = stages.get(f"/{pre}", {}) if pre else {}
+        cpu = (s.get("cpu_ms_mean") or 0) + (pre_s.get("cpu_ms_mean") or 0)
+        ref = core.get(strategy, float("nan"))
+        ratio = s["latency_ms_p50"] / ref if s.get("latency_ms_p50") and ref == ref else float("nan")
+        errs = ", ".join(f"{k} {v}" for k, v in s["errors"].items()) or "–"
+        rows.append(f"| {label} | {fmt(s['answered_rate_hz'])} | {s['dropped']} of {settled} | "
+                    f"{fmt(s['latency_ms_p50'])} | {fmt(s['latency_ms_p99'])} | {fmt(ref)} / {fmt(ratio, 2)} | "
+                    f"{fmt(cpu)} | {s['outputs']} poses; {errs} |")
+    return rows
+
+
+def stage_rows(summary):
+    rows = []
+    for name, s in sorted(summary.get("stages", {}).items()):
+        rows.append(f"| `{name}` | {s['answered']} | {s['dropped']} | {fmt(s['wait_ms_p50'])} | "
+                    f"{fmt(s['work_ms_p50'])} | {fmt(s['latency_ms_p50'])} | {fmt(s['latency_ms_p99'])} | "
+                    f"{fmt(s['cpu_ms_mean'])} |")
+    return rows
+
+
+def machine_note():
+    load1, load5, _ = os.getloadavg()
+    return (f"Machine: {os.cpu_count()} cores shared with other work; load average {load1:.2f} (1 min), "
+            f"{load5:.2f} (5 min) at the end of the run. Every process ran with `nice -n 19`; the perception "
+            f"manager pinned to CPU {MANAGER_CPU}, the detector and a standalone replay to CPU {OTHER_CPU}.")
+
+
+def write_bench_report(out_dir, results, core, args):
+    lines = ["# Perception on a 30 Hz stream (`make bench-stream`)", "",
+             f"{args.duration:.0f} s at {args.rate:.0f} Hz of {args.width}x{args.height} bag_sim D435 frames "
+             f"({len(SCENES)} scenes, looped) per configuration, one run, the configurations one after the "
+             f"other on the same frames; the first {args.warmup:.0f} s of each are warm-up. Latency = pose "
+             "(or output) time − the frame's header stamp (set by CloudReplay when it publishes).", "",
+             machine_note(), ""]
+    head = ["| strategy | sustained Hz | dropped | p50 ms | p99 ms | core ms / p50 ratio | CPU ms/frame | answers |",
+            "|---|---:|---:|---:|---:|---:|---:|---|"]
+    for name, title in (("one_manager", "One manager (zero-copy)"),
+                        ("cross_process", "Cloud crossing processes (CloudReplay standalone)")):
+        r = results[name]
+        lines += [f"## {title}", "", f"published {r['published']} frames at {fmt(r['published_rate_hz'])} Hz; "
+                  f"dead processes: {r['dead'] or 'none'}", ""] + head + strategy_rows(r, core) + [""]
+        lines += ["Process CPU per published frame: " + ", ".join(
+            f"{n} {fmt(v)} ms ({100 * r['process_cpu_share'][n]:.0f} % of a core)"
+            for n, v in r["process_cpu_ms_per_frame"].items()), ""]
+        lines += ["| stage | answered | dropped | wait p50 | work p50 | latency p50 | p99 | CPU ms |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|"] + stage_rows(r) + [""]
+    a, o = results["anchor_pcl_ros"], results["anchor_ours"]
+    ece, ours = a["stages"].get("/ece/output", {}), o["stages"].get("/preprocess", {})
+    ratio = (ece.get("latency_ms_p50") or float("nan")) / (ours.get("latency_ms_p50") or float("nan"))
+    lines += ["## Anchor: pcl_ros nodelet chain vs our Preprocess", "",
+              "pcl_ros (Debian's 1.7.5 nodelets): PassThrough z (NaN removal) → SACSegmentation plane 10 mm, "
+              "200 iterations → ExtractIndices negative → VoxelGrid 5 mm → EuclideanClusterExtraction 20 mm, "
+              "in one manager. Ours: Preprocess with keep_nearest_fraction 1.0 (the same stages; it also "
+              "removes what lies below the table). Debian ships the plugin descriptions but their library "
+              "path (`lib/libpcl_ros_*`) does not resolve (`Could not find library corresponding to plugin "
+              "pcl/VoxelGrid`); the bench gives the manager a catkin prefix linking those names to "
+              "`/usr/lib/x86_64-linux-gnu/`.", "",
+              "| chain | sustained Hz | dropped | p50 ms | p99 ms | manager CPU ms/frame |", "|---|---:|---:|---:|---:|---:|",
+              f"| pcl_ros | {fmt(ece.get('answered_rate_hz'))} | {ece.get('dropped')} of {a['settled']} | "
+              f"{fmt(ece.get('latency_ms_p50'))} | {fmt(ece.get('latency_ms_p99'))} | "
+              f"{fmt(a['process_cpu_ms_per_frame'].get('manager'))} |",
+              f"| ours | {fmt(ours.get('answered_rate_hz'))} | {ours.get('dropped')} of {o['settled']} | "
+              f"{fmt(ours.get('latency_ms_p50'))} | {fmt(ours.get('latency_ms_p99'))} | "
+              f"{fmt(o['process_cpu_ms_per_frame'].get('manager'))} |", "",
+              f"p50 ratio pcl_ros / ours: **{fmt(ratio, 2)}×**. pcl_ros per tapped stage (output time − stamp):", "",
+              "| tap | answered | p50 ms | p99 ms |", "|---|---:|---:|---:|"]
+    lines += [f"| `{n}` | {s['answered']} | {fmt(s['latency_ms_p50'])} | {fmt(s['latency_ms_p99'])} |"
+              for n, s in sorted(a["stages"].items())]
+    lines += ["", "Core reference: `pipeline_bench --repeat 5` on 4 of the same frames, pinned to the manager's "
+              "core, in this run (median over the frames of the per-frame medians, preprocessing + grasp): "
+              + ", ".join(f"{k} {fmt(v)} ms" for k, v in core.items()), ""]
+    (out_dir / "stream.md").write_text("\n".join(lines))
+    (out_dir / "stream.json").write_text(json.dumps({"results": results, "core_ms": core}, indent=1))
+    print("\n".join(lines))
+
+
+def write_soak_report(report_dir, summary, rss, args):
+    names = [k for k in rss[0] if k != "t"] if rss else []
+    lines = ["# Soak (`make soak`)", "",
+             f"{summary['published']} frames published at {args.rate:.0f} Hz ({args.frames} requested) by "
+             "CloudReplay into one manager with Preprocess (keep 0.25 and 1.0), every Grasp strategy and the "
+             "StreamTracer; the detector as its own process. RSS sampled every second.", "", machine_note(), "",
+             "| process | RSS at 60 s (MB) | RSS at end (MB) | growth (MB) | max (MB) |", "|---|---:|---:|---:|---:|"]
+    growth = {}
+    for n in names:
+        series = [(r["t"], r[n]) for r in rss if n in r]
+        at60 = next((v for t, v in series if t >= 60.0), series[0][1])
+        end = series[-1][1]
+        growth[n] = end - at60
+        lines.append(f"| {n} | {at60:.1f} | {end:.1f} | {end - at60:+.1f} | {max(v for _, v in series):.1f} |")
+    lines += ["", f"Goal: growth < 5 MB per process: **{'met' if all(g < 5 for g in growth.values()) else 'NOT met'}**.",
+              "", "| strategy | answered (pose or named error) | poses | named errors | dropped |",
+              "|---|---:|---:|---|---:|"]
+    for label, node, _, _ in STRATEGIES:
+        s = summary["stages"].get(f"/{node}", {"answered": 0, "outputs": 0, "errors": {}, "dropped": summary["settled"]})
+        errs = ", ".join(f"{k} {v}" for k, v in s["errors"].items()) or "–"
+        lines.append(f"| {label} | {s['answered']} of {summary['settled']} | {s['outputs']} | {errs} | {s['dropped']} |")
+    lines += ["", "Dropped = published but never reached the strategy: the subscriber queue (1, as for a camera) "
+              "held a newer frame when the nodelet was free again, or (yolo_box) the detector had no box for it.", ""]
+    report_dir.mkdir(parents=True, exist_ok=True)
+    (report_dir / "soak.md").write_text("\n".join(lines))
+    (report_dir / "soak.json").write_text(json.dumps({"summary": summary, "rss_mb": rss}, indent=1))
+    print("\n".join(lines))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("mode", choices=("bench", "soak"))
+    ap.add_argument("--out", type=Path, default=REPO / "results/bench")
+    ap.add_argument("--report-dir", type=Path, default=REPO / "results/reports/soak")
+    ap.add_argument("--frames-dir", type=Path, default=REPO / "results/bench/stream_frames")
+    ap.add_argument("--pipeline-bench", default="")
+    ap.add_argument("--duration", type=float, default=60.0)
+    ap.add_argument("--warmup", type=float, default=3.0)
+    ap.add_argument("--rate", type=float, default=30.0)
+    ap.add_argument("--frames", type=int, default=10000, help="soak: frames to publish")
+    ap.add_argument("--width", type=int, default=848)
+    ap.add_argument("--height", type=int, default=480)
+    ap.add_argument("--only", nargs="*", default=None, help="bench: run only these configurations")
+    args = ap.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    ensure_frames(args.frames_dir, args.width, args.height)
+    if args.mode == "soak":
+        rss = []
+        summary = run_config("soak", args, args.out, args.frames, 0.0, rss)
+        write_soak_report(args.report_dir, summary, rss, args)
+        return
+    frames = int(round(args.rate * (args.duration + args.warmup)))
+    results = {}
+    for name in args.only or ("one_manager", "cross_process", "anchor_pcl_ros", "anchor_ours"):
+        print(f"=== {name}", flush=True)
+        results[name] = run_config(name, args, args.out, frames, args.warmup)
+    core = core_times(args, args.out) if args.pipeline_bench else {}
+    if args.only:
+        print(json.dumps(results, indent=1))
+        return
+    write_bench_report(args.out, results, core, args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -23,8 +23,9 @@ std::vector<FrameFiles> listFrameFolder(const std::string& dir) {
     if (p.extension() != ".pcd" || !entry.is_regular_file()) continue;
     const std::string stem = (p.parent_path() / p.stem()).string();
     FrameFiles f{p.stem().string(), p.string(), stem + "_color.png", stem + ".json"};
-    if (!fs::is_regular_file(f.color, ec)) continue;  // a cloud without its image is not a frame
-    if (!fs::is_regular_file(f.info, ec)) f.info.clear();
+    std::error_code missing;  // absence is an answer here, not an error of the listing
+    if (!fs::is_regular_file(f.color, missing)) continue;  // a cloud without its image is not a frame
+    if (!fs::is_regular_file(f.info, missing)) f.info.clear();
     frames.push_back(f);
   }
   if (ec) throw std::runtime_error("frame folder " + dir + ": " + ec.message());
