@@ -7,6 +7,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <pcl_conversions/pcl_conversions.h>
 #include <sensor_msgs/PointField.h>
 
 #include "bag_perception/ros/conversions.h"
@@ -219,4 +220,41 @@ TEST(BoxesMessage, BadProbabilityInvertedOrOutOfIntBoxesAreRefused) {
   // 2^32 + 10 would be cast to 10, a box inside the image.
   EXPECT_EQ(bp::checkBoxesMessage(boxes(0.9, 4294967306LL, 0, 4294967306LL, 1)),
             "box bound 4294967306 is outside the int range");
+}
+
+// toCloud reads x/y/z from the buffer itself; it must give what pcl::fromROSMsg gives, on
+// a realsense-like layout (x y z rgb, 20-byte points with 4 bytes of padding, fields out of
+// order, rows padded past width * point_step) including NaN points.
+TEST(Conversions, ToCloudMatchesPclFromRosMsg) {
+  sensor_msgs::PointCloud2 msg;
+  msg.header.stamp = ros::Time(12, 345000);
+  msg.header.frame_id = "camera_color_optical_frame";
+  msg.width = 5;
+  msg.height = 3;
+  msg.fields = {field("rgb", 12), field("z", 8), field("x", 0), field("y", 4)};
+  msg.point_step = 20;
+  msg.row_step = 20 * 5 + 8;
+  msg.is_dense = false;
+  msg.data.assign(static_cast<size_t>(msg.row_step) * msg.height, 0xAB);
+  for (uint32_t v = 0; v < msg.height; ++v) {
+    for (uint32_t u = 0; u < msg.width; ++u) {
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      const float xyz[3] = {0.1f * u, -0.2f * v, (u + v) % 4 == 0 ? nan : 0.5f + u + v};
+      std::memcpy(&msg.data[v * msg.row_step + u * msg.point_step], xyz, sizeof(xyz));
+    }
+  }
+  ASSERT_EQ(bp::checkCloudMessage(msg), "");
+  const bp::Cloud::Ptr ours = bp::toCloud(msg);
+  bp::Cloud pcl_cloud;
+  pcl::fromROSMsg(msg, pcl_cloud);
+  ASSERT_EQ(ours->width, pcl_cloud.width);
+  ASSERT_EQ(ours->height, pcl_cloud.height);
+  EXPECT_EQ(ours->is_dense, pcl_cloud.is_dense);
+  EXPECT_EQ(ours->header.stamp, pcl_cloud.header.stamp);
+  EXPECT_EQ(ours->header.frame_id, pcl_cloud.header.frame_id);
+  ASSERT_EQ(ours->size(), pcl_cloud.size());
+  for (size_t i = 0; i < ours->size(); ++i) {
+    // Bitwise: NaN stays NaN, every value identical.
+    EXPECT_EQ(std::memcmp(&(*ours)[i].x, &pcl_cloud[i].x, 3 * sizeof(float)), 0) << i;
+  }
 }

@@ -142,15 +142,16 @@ TEST(TracerStatistics, LatencyDropsAndErrorsPerStage) {
   // 40 frames at 10 Hz from t = 1 s; warm-up keeps frames 0 (1.0 s) out, frame 1 (1.1 s) in.
   for (int k = 0; k < 40; ++k) {
     const int64_t stamp = 1000 * ms + k * 100 * ms;
-    t.add({"replay", stamp, stamp, stamp, 0, "published"});
+    t.add({"replay", stamp, stamp, stamp, 0, "published", {}});
     // /grasp_ne answers every frame but those with k % 10 == 3 (dropped): 5 ms wait,
     // k ms of work, 2 ms CPU; every 7th frame is an error.
     if (k % 10 != 3) {
-      t.add({"/grasp_ne", stamp, stamp + 5 * ms, stamp + (5 + k) * ms, 2 * ms, k % 7 == 0 ? "no_cluster" : "pose"});
+      t.add({"/grasp_ne", stamp, stamp + 5 * ms, stamp + (5 + k) * ms, 2 * ms, k % 7 == 0 ? "no_cluster" : "pose",
+             {{"to_cloud", 1 * ms}, {"grasp", k * ms}}});
     }
   }
   // A second report of a frame does not count twice.
-  t.add({"/grasp_ne", 1000 * ms + 100 * ms, 0, 0, 0, "pose"});
+  t.add({"/grasp_ne", 1000 * ms + 100 * ms, 0, 0, 0, "pose", {}});
   const nlohmann::json j = t.summary(500 * ms);
   // Frames 1..39 are in the window; frames after 3.9 s - 0.5 s = 3.4 s (k > 34) are unsettled.
   EXPECT_EQ(j["published"], 39);
@@ -170,5 +171,7 @@ TEST(TracerStatistics, LatencyDropsAndErrorsPerStage) {
   EXPECT_DOUBLE_EQ(s["work_ms_p50"].get<double>(), 17.0);
   EXPECT_DOUBLE_EQ(s["latency_ms_p50"].get<double>(), 22.0);
   EXPECT_DOUBLE_EQ(s["latency_ms_p99"].get<double>(), 39.0);
+  EXPECT_DOUBLE_EQ(s["steps_ms_p50"]["to_cloud"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(s["steps_ms_p50"]["grasp"].get<double>(), 17.0);
   EXPECT_NEAR(s["answered_rate_hz"].get<double>(), 10.0 * 30 / 34, 1e-6);
 }

@@ -66,6 +66,7 @@ struct StageRecord {
   std::string stage;
   int64_t stamp_ns = 0, received_ns = 0, done_ns = 0, cpu_ns = 0;
   std::string outcome;
+  std::vector<std::pair<std::string, int64_t>> steps;  // optional breakdown: name, wall ns
 };
 
 // Collects StageRecords against the frames the source published (stage `source`). A
@@ -76,7 +77,8 @@ class StreamTracer {
   explicit StreamTracer(std::string source = "replay", double warmup_s = 0.0);
   void add(const StageRecord& record);
   // Per stage: answered, poses, errors by cause, dropped, latency (stamp -> done) p50/p99,
-  // queue wait (stamp -> received) and processing (received -> done) p50, CPU ms mean.
+  // queue wait (stamp -> received) and processing (received -> done) p50, CPU ms mean,
+  // and the p50 of each reported step.
   // Frames stamped after `settle_ns` before the last published one are not yet counted
   // as dropped (they may be in flight).
   nlohmann::json summary(int64_t settle_ns = 500000000) const;

@@ -135,6 +135,7 @@ nlohmann::json StreamTracer::summary(int64_t settle_ns) const {
   out["settled"] = settled.size();
   for (const auto& [name, stage] : stages_) {
     std::vector<double> latency, wait, work, cpu;
+    std::map<std::string, std::vector<double>> steps;
     nlohmann::json errors = nlohmann::json::object();
     int64_t poses = 0, answered = 0;
     for (int64_t s : settled) {
@@ -146,6 +147,7 @@ nlohmann::json StreamTracer::summary(int64_t settle_ns) const {
       wait.push_back(ms(r.received_ns - r.stamp_ns));
       work.push_back(ms(r.done_ns - r.received_ns));
       cpu.push_back(ms(r.cpu_ns));
+      for (const auto& [step, step_ns] : r.steps) steps[step].push_back(ms(step_ns));
       if (r.outcome == "pose" || r.outcome == "published") {
         ++poses;
       } else {
@@ -166,6 +168,8 @@ nlohmann::json StreamTracer::summary(int64_t settle_ns) const {
     j["work_ms_p50"] = number(percentile(work, 50));
     j["cpu_ms_mean"] = number(mean(cpu));
     j["cpu_ms_p50"] = number(percentile(cpu, 50));
+    j["steps_ms_p50"] = nlohmann::json::object();
+    for (const auto& [step, values] : steps) j["steps_ms_p50"][step] = number(percentile(values, 50));
   }
   return out;
 }

@@ -1,5 +1,8 @@
 #include "bag_perception/ros/conversions.h"
 
+#include <cstring>
+#include <stdexcept>
+
 #include <pcl_conversions/pcl_conversions.h>
 #include <ros/console.h>
 #include <tf2_eigen/tf2_eigen.h>
@@ -55,9 +58,35 @@ DetectionBox detectionBox(const bag_msgs::BoundingBox& box) {
   return DetectionBox{box.probability, box.xmin, box.ymin, box.xmax, box.ymax};
 }
 
+namespace {
+uint32_t fieldOffset(const sensor_msgs::PointCloud2& msg, const char* name) {
+  for (const auto& f : msg.fields) {
+    if (f.name == name) return f.offset;
+  }
+  throw std::invalid_argument(std::string("cloud has no field ") + name);
+}
+}  // namespace
+
+// x, y, z read straight from the message's buffer: pcl::fromROSMsg first copies the whole
+// buffer into a pcl::PCLPointCloud2 and then maps fields, two passes over 6.5 MB per
+// 848x480 frame. checkCloudMessage guarantees the offsets and sizes read here.
 Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg) {
   Cloud::Ptr cloud(new Cloud);
-  pcl::fromROSMsg(msg, *cloud);
+  pcl_conversions::toPCL(msg.header, cloud->header);
+  const uint32_t ox = fieldOffset(msg, "x"), oy = fieldOffset(msg, "y"), oz = fieldOffset(msg, "z");
+  cloud->points.resize(static_cast<size_t>(msg.width) * msg.height);
+  Point* out = cloud->points.data();
+  for (uint32_t row = 0; row < msg.height; ++row) {
+    const uint8_t* p = msg.data.data() + static_cast<size_t>(row) * msg.row_step;
+    for (uint32_t col = 0; col < msg.width; ++col, p += msg.point_step, ++out) {
+      std::memcpy(&out->x, p + ox, sizeof(float));
+      std::memcpy(&out->y, p + oy, sizeof(float));
+      std::memcpy(&out->z, p + oz, sizeof(float));
+    }
+  }
+  cloud->width = msg.width;
+  cloud->height = msg.height;
+  cloud->is_dense = msg.is_dense;
   return cloud;
 }
 

@@ -54,14 +54,18 @@ class StreamTracerNodelet : public nodelet::Nodelet {
   static int64_t ns(const ros::Time& t) { return static_cast<int64_t>(t.toNSec()); }
 
   void onTrace(const bag_msgs::StageTrace::ConstPtr& m) {
-    tracer_->add({m->stage, ns(m->header.stamp), ns(m->received), ns(m->done),
-                  static_cast<int64_t>(m->cpu_seconds * 1e9), m->outcome});
+    StageRecord r{m->stage, ns(m->header.stamp), ns(m->received), ns(m->done),
+                  static_cast<int64_t>(m->cpu_seconds * 1e9), m->outcome, {}};
+    for (size_t i = 0; i < m->steps.size() && i < m->step_seconds.size(); ++i) {
+      r.steps.emplace_back(m->steps[i], static_cast<int64_t>(m->step_seconds[i] * 1e9));
+    }
+    tracer_->add(r);
   }
 
   // A tapped topic's stage ends when its message arrives (e.g. the last nodelet of a chain).
   void onTap(const std::string& topic, const sensor_msgs::PointCloud2& m) {
     const int64_t now = ns(ros::Time::now());
-    tracer_->add({topic, ns(m.header.stamp), now, now, 0, "published"});
+    tracer_->add({topic, ns(m.header.stamp), now, now, 0, "published", {}});
   }
 
   void write() {
