@@ -16,7 +16,7 @@ export PATH := $(VENV)/bin:/usr/bin:/bin:$(PATH)
 ENV := $(REPO)/scripts/ros_env.sh $(CATKIN_DEVEL)
 JOBS ?= 2
 
-.PHONY: setup deps build test test-build test-cpp test-py demo bench experiment calibrate ensemble train clean
+.PHONY: setup deps build test test-build test-cpp test-py demo bench bench-stream soak experiment calibrate ensemble train clean
 
 setup: deps build
 
@@ -85,6 +85,18 @@ train: build
 bench: build
 	test -d $(DETECTOR_DATA)/test_seed12 || $(ENV) rosrun bag_sim make_dataset --out $(DETECTOR_DATA)/test_seed12 --count 200 --seed 12
 	DETECTOR_TEST=$(DETECTOR_DATA)/test_seed12 CATKIN_DEVEL=$(CATKIN_DEVEL) $(ENV) $(PY) $(REPO)/scripts/bench.py
+
+# The perception nodelets on a 30 Hz 848x480 stream (CloudReplay in one manager, across
+# processes, and pcl_ros' nodelet chain as the anchor) -> results/bench/stream.md.
+bench-stream: build
+	$(ENV) $(PY) $(WS)/src/bag_perception/scripts/bench_stream.py bench \
+	  --pipeline-bench $(CATKIN_DEVEL)/lib/bag_perception/pipeline_bench
+
+# 10,000 frames at 30 Hz through every perception nodelet and the detector, RSS sampled
+# -> results/reports/soak/soak.md (a benchmark, not a timed test).
+SOAK_FRAMES ?= 10000
+soak: build
+	$(ENV) $(PY) $(WS)/src/bag_perception/scripts/bench_stream.py soak --frames $(SOAK_FRAMES)
 
 clean:
 	rm -rf $(CATKIN_BUILD) $(CATKIN_DEVEL) results/bench results/demo

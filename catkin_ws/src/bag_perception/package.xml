@@ -25,6 +25,7 @@
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
   <test_depend>rostest</test_depend>
+  <test_depend>bag_sim</test_depend>
   <test_depend>gtest</test_depend>
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>

@@ -323,7 +323,8 @@ def stage_rows(summary):
     for name, s in sorted(summary.get("stages", {}).items()):
         rows.append(f"| `{name}` | {s['answered']} | {s['dropped']} | {fmt(s['wait_ms_p50'])} | "
                     f"{fmt(s['work_ms_p50'])} | {fmt(s['latency_ms_p50'])} | {fmt(s['latency_ms_p99'])} | "
-                    f"{fmt(s['cpu_ms_mean'])} |")
+                    f"{fmt(s['cpu_ms_mean'])} | "
+                    + ", ".join(f"{k} {fmt(v)}" for k, v in s.get("steps_ms_p50", {}).items()) + " |")
     return rows
 
 
@@ -351,8 +352,8 @@ def write_bench_report(out_dir, results, core, args):
         lines += ["Process CPU per published frame: " + ", ".join(
             f"{n} {fmt(v)} ms ({100 * r['process_cpu_share'][n]:.0f} % of a core)"
             for n, v in r["process_cpu_ms_per_frame"].items()), ""]
-        lines += ["| stage | answered | dropped | wait p50 | work p50 | latency p50 | p99 | CPU ms |",
-                  "|---|---:|---:|---:|---:|---:|---:|---:|"] + stage_rows(r) + [""]
+        lines += ["| stage | answered | dropped | wait p50 | work p50 | latency p50 | p99 | CPU ms | steps p50 (ms) |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|---|"] + stage_rows(r) + [""]
     a, o = results["anchor_pcl_ros"], results["anchor_ours"]
     ece, ours = a["stages"].get("/ece/output", {}), o["stages"].get("/preprocess", {})
     ratio = (ece.get("latency_ms_p50") or float("nan")) / (ours.get("latency_ms_p50") or float("nan"))
