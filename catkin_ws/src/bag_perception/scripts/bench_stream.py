@@ -207,6 +207,7 @@ def run_config(name, args, out_dir, frames, warmup, rss_log=None):
     """One configuration for `frames` frames at args.rate; returns the tracer summary and
     the CPU seconds per published frame of each process."""
     ps = Processes(out_dir / "logs" / name)
+    started = time.strftime("%Y-%m-%d %H:%M:%S")
     report = out_dir / f"trace_{name}.json"
     report.unlink(missing_ok=True)
     replay = [f"_frames_dir:={args.frames_dir}", f"_rate:={args.rate}", f"_max_frames:={frames}",
@@ -230,22 +231,25 @@ def run_config(name, args, out_dir, frames, warmup, rss_log=None):
         else:
             load(ps, "perception_manager", "bag_perception/CloudReplay", "replay", *replay)
         watched = [n for n in ("manager", "detector", "replay") if n in ps.pids()]
-        time.sleep(1.0 + warmup)  # start_delay + warm-up, not counted
-        cpu0 = {n: proc_cpu_s(ps.pids()[n]) for n in watched}
-        t0 = time.monotonic()
-        measured = frames / args.rate - warmup
-        sample_until(ps, watched, measured, rss_log)
+        published = lambda: json.loads(report.read_text())["published"] if report.exists() else 0  # noqa: E731
+        deadline = time.monotonic() + 120
+        while published() == 0 and time.monotonic() < deadline:  # loading, start delay, warm-up
+            time.sleep(0.5)
+        cpu0, n0, t0 = {n: proc_cpu_s(ps.pids()[n]) for n in watched}, published(), time.monotonic()
+        sample_until(ps, watched, max(1.0, (frames - n0) / args.rate - 1.5 - (warmup if n0 == 0 else 0)), rss_log)
         cpu = {n: proc_cpu_s(ps.pids()[n]) - cpu0[n] for n in watched if n in ps.pids()}
-        wall = time.monotonic() - t0
+        measured_frames = max(1, published() - n0)
         time.sleep(3.0)  # the last frames settle, the tracer writes
         dead = ps.dead()
         summary = json.loads(report.read_text())
     finally:
         ps.stop()
-    # Frames published while CPU was measured: the rate times the measured wall time.
-    summary["process_cpu_ms_per_frame"] = {n: 1000.0 * c / (args.rate * wall) for n, c in cpu.items()}
-    summary["process_cpu_share"] = {n: c / wall for n, c in cpu.items()}
+    # CPU over the frames the tracer counted while it was measured (its file is written each second).
+    summary["process_cpu_ms_per_frame"] = {n: 1000.0 * c / measured_frames for n, c in cpu.items()}
+    summary["process_cpu_share"] = {n: c / (measured_frames / args.rate) for n, c in cpu.items()}
     summary["dead"] = dead
+    summary["started"] = started
+    summary["load_average"] = os.getloadavg()
     return summary
 
 
@@ -270,8 +274,12 @@ def start_anchor_pcl_ros(ps, report, warmup):
     for ntype, name, args in chain:
         ps.spawn(f"load_{name}", ["rosrun", "nodelet", "nodelet", "load", ntype, "perception_manager",
                                   f"__name:={name}", *args], env=env)
+    # A list parameter: `_name:=[...]` on a rosrun line is read as one string by roscpp.
+    import rosgraph
+    rosgraph.Master("/bench_stream").setParam("/tracer/taps", ["/ece/output", "/vg/output", "/ei/output",
+                                                              "/pt/output"])
     load(ps, "perception_manager", "bag_perception/StreamTracer", "tracer", f"_report:={report}",
-         f"_warmup:={warmup}", "_taps:=[/ece/output, /vg/output, /ei/output, /sac/model, /pt/output]")
+         f"_warmup:={warmup}")
 
 
 # ---------------------------------------------------------------- core reference
@@ -341,7 +349,9 @@ def write_bench_report(out_dir, results, core, args):
              f"({len(SCENES)} scenes, looped) per configuration, one run, the configurations one after the "
              f"other on the same frames; the first {args.warmup:.0f} s of each are warm-up. Latency = pose "
              "(or output) time − the frame's header stamp (set by CloudReplay when it publishes).", "",
-             machine_note(), ""]
+             machine_note(), "",
+             "Started: " + ", ".join(f"{n} {r.get('started', '?')} (load {fmt(r.get('load_average', [float('nan')])[0], 2)})"
+                                     for n, r in results.items()), ""]
     head = ["| strategy | sustained Hz | dropped | p50 ms | p99 ms | core ms / p50 ratio | CPU ms/frame | answers |",
             "|---|---:|---:|---:|---:|---:|---:|---|"]
     for name, title in (("one_manager", "One manager (zero-copy)"),
@@ -355,7 +365,7 @@ def write_bench_report(out_dir, results, core, args):
         lines += ["| stage | answered | dropped | wait p50 | work p50 | latency p50 | p99 | CPU ms | steps p50 (ms) |",
                   "|---|---:|---:|---:|---:|---:|---:|---:|---|"] + stage_rows(r) + [""]
     a, o = results["anchor_pcl_ros"], results["anchor_ours"]
-    ece, ours = a["stages"].get("/ece/output", {}), o["stages"].get("/preprocess", {})
+    ece, ours = a.get("stages", {}).get("/ece/output", {}), o.get("stages", {}).get("/preprocess", {})
     ratio = (ece.get("latency_ms_p50") or float("nan")) / (ours.get("latency_ms_p50") or float("nan"))
     lines += ["## Anchor: pcl_ros nodelet chain vs our Preprocess", "",
               "pcl_ros (Debian's 1.7.5 nodelets): PassThrough z (NaN removal) → SACSegmentation plane 10 mm, "
@@ -375,7 +385,7 @@ def write_bench_report(out_dir, results, core, args):
               f"p50 ratio pcl_ros / ours: **{fmt(ratio, 2)}×**. pcl_ros per tapped stage (output time − stamp):", "",
               "| tap | answered | p50 ms | p99 ms |", "|---|---:|---:|---:|"]
     lines += [f"| `{n}` | {s['answered']} | {fmt(s['latency_ms_p50'])} | {fmt(s['latency_ms_p99'])} |"
-              for n, s in sorted(a["stages"].items())]
+              for n, s in sorted(a.get("stages", {}).items())]
     lines += ["", "Core reference: `pipeline_bench --repeat 5` on 4 of the same frames, pinned to the manager's "
               "core, in this run (median over the frames of the per-frame medians, preprocessing + grasp): "
               + ", ".join(f"{k} {fmt(v)} ms" for k, v in core.items()), ""]
@@ -436,12 +446,17 @@ def main():
         write_soak_report(args.report_dir, summary, rss, args)
         return
     frames = int(round(args.rate * (args.duration + args.warmup)))
-    results = {}
+    results, core = {}, {}
+    previous = args.out / "stream.json"
+    if args.only and previous.exists():  # re-run some configurations into the last report
+        old = json.loads(previous.read_text())
+        results, core = old["results"], old["core_ms"]
     for name in args.only or ("one_manager", "cross_process", "anchor_pcl_ros", "anchor_ours"):
         print(f"=== {name}", flush=True)
         results[name] = run_config(name, args, args.out, frames, args.warmup)
-    core = core_times(args, args.out) if args.pipeline_bench else {}
-    if args.only:
+    if args.pipeline_bench:
+        core = core_times(args, args.out)
+    if len(results) < 4:
         print(json.dumps(results, indent=1))
         return
     write_bench_report(args.out, results, core, args)
