@@ -3,6 +3,7 @@
 manager (20 frames at 5 Hz) and checks the frames' count and rate, and that the Grasp
 nodelet answered every one of them with a pose (its perception_trace and grasp_pose)."""
 import shutil
+import subprocess
 import tempfile
 import threading
 import time
@@ -12,7 +13,6 @@ import rospy
 import rostest
 from bag_msgs.msg import StageTrace
 from geometry_msgs.msg import PoseStamped
-from nodelet.srv import NodeletLoad
 from sensor_msgs.msg import CameraInfo, Image, PointCloud2
 
 FRAMES, RATE = 20, 5.0
@@ -36,6 +36,9 @@ class ReplayIsAnswered(unittest.TestCase):
         write_frames(self.dir)
 
     def tearDown(self):
+        if getattr(self, "loader", None) is not None and self.loader.poll() is None:
+            self.loader.terminate()
+            self.loader.wait(10)
         shutil.rmtree(self.dir, ignore_errors=True)
 
     def keep(self, store):
@@ -51,11 +54,10 @@ class ReplayIsAnswered(unittest.TestCase):
                 rospy.Subscriber("/grasp/grasp_pose", PoseStamped, self.keep(self.poses)),
                 rospy.Subscriber("/perception_trace", StageTrace, self.keep(self.traces), queue_size=100)]
         rospy.wait_for_service("/perception_manager/load_nodelet", 30)
-        for name, value in (("frames_dir", self.dir), ("rate", RATE), ("max_frames", FRAMES), ("start_delay", 1.0)):
-            rospy.set_param(f"/replay/{name}", value)
-        load = rospy.ServiceProxy("/perception_manager/load_nodelet", NodeletLoad)
-        self.assertTrue(load(name="/replay", type="bag_perception/CloudReplay", remap_source_args=[],
-                             remap_target_args=[], my_argv=[], bond_id="").success)
+        # Debian has no Python nodelet service module: load it as a user would.
+        self.loader = subprocess.Popen(["rosrun", "nodelet", "nodelet", "load", "bag_perception/CloudReplay",
+                                        "perception_manager", "__name:=replay", f"_frames_dir:={self.dir}",
+                                        f"_rate:={RATE}", f"_max_frames:={FRAMES}", "_start_delay:=1.0"])
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline and len(self.clouds) < FRAMES:
             time.sleep(0.1)
