@@ -81,3 +81,44 @@ TEST(BoxGrasp, Errors) {
     for (int u = 100; u <= 120; ++u) holes.at(u, v).x = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(codeOf(holes, {100, 100, 120, 120}), bp::ErrorCode::kNoValidPixel);
 }
+
+// The region the nodelet converts instead of the whole frame: on the cropped cloud, with
+// the box moved by the region's corner, the grasp is the same, bit for bit, for boxes in
+// the middle, at every edge, partly outside, and with the centre on a NaN hole.
+TEST(BoxGrasp, SameResultOnTheBoxRegionOnly) {
+  const bt::Scene scene = tiltedTable();
+  const bp::Cloud::Ptr cloud = bt::render(scene);
+  for (int v = 215; v <= 245; ++v) {
+    for (int u = 315; u <= 345; ++u) cloud->at(u, v).z = std::numeric_limits<float>::quiet_NaN();
+  }
+  const int W = static_cast<int>(cloud->width), H = static_cast<int>(cloud->height);
+  const bp::BoxGraspConfig config;
+  const std::vector<bp::PixelBox> boxes = {{300, 200, 360, 260}, {0, 0, 40, 30},        {W - 41, H - 31, W - 1, H - 1},
+                                           {-50, 100, 30, 180},  {W - 20, -40, W + 60, 50}, {10, 10, 10, 10}};
+  for (const bp::PixelBox& box : boxes) {
+    const auto region = bp::boxGraspRegion(box, W, H, config);
+    ASSERT_TRUE(region.has_value());
+    EXPECT_GE(region->xmin, 0);
+    EXPECT_LE(region->xmax, W - 1);
+    bp::Cloud crop(region->xmax - region->xmin + 1, region->ymax - region->ymin + 1);
+    for (int v = region->ymin; v <= region->ymax; ++v) {
+      for (int u = region->xmin; u <= region->xmax; ++u) crop.at(u - region->xmin, v - region->ymin) = cloud->at(u, v);
+    }
+    const bp::BoxGraspResult full = bp::boxCentreGrasp(*cloud, box, config);
+    const bp::BoxGraspResult part = bp::boxCentreGrasp(crop, bp::relativeTo(box, *region), config);
+    EXPECT_EQ(part.pixel_u + region->xmin, full.pixel_u);
+    EXPECT_EQ(part.pixel_v + region->ymin, full.pixel_v);
+    EXPECT_EQ(part.centre_u + region->xmin, full.centre_u);
+    EXPECT_EQ(part.candidate.position, full.candidate.position);
+    EXPECT_EQ(part.candidate.normal, full.candidate.normal);
+    EXPECT_EQ(part.candidate.score, full.candidate.score);
+    EXPECT_EQ(part.candidate.neighbours, full.candidate.neighbours);
+  }
+  // A 60x60 box needs (60 + 2 * 25)^2 pixels, not the frame.
+  const auto r = bp::boxGraspRegion({300, 200, 359, 259}, W, H, config);
+  EXPECT_EQ(r->xmin, 275);
+  EXPECT_EQ(r->xmax, 384);
+  EXPECT_FALSE(bp::boxGraspRegion({W, 0, W + 10, 10}, W, H, config).has_value());
+  EXPECT_FALSE(bp::boxGraspRegion({-20, -20, -1, 5}, W, H, config).has_value());
+  EXPECT_FALSE(bp::boxGraspRegion({20, 20, 10, 30}, W, H, config).has_value());
+}

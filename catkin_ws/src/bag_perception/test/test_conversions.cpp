@@ -258,3 +258,20 @@ TEST(Conversions, ToCloudMatchesPclFromRosMsg) {
     EXPECT_EQ(std::memcmp(&(*ours)[i].x, &pcl_cloud[i].x, 3 * sizeof(float)), 0) << i;
   }
 }
+
+TEST(Conversions, ToCloudRegionIsTheCropOfToCloud) {
+  sensor_msgs::PointCloud2 msg = goodCloud(7, 5);
+  for (size_t i = 0; i < 35; ++i) {
+    const float xyz[3] = {static_cast<float>(i), -static_cast<float>(i), 0.5f * i};
+    std::memcpy(&msg.data[12 * i], xyz, sizeof(xyz));
+  }
+  const bp::Cloud::Ptr full = bp::toCloud(msg);
+  const bp::Cloud::Ptr part = bp::toCloudRegion(msg, bp::PixelBox{2, 1, 5, 3});
+  ASSERT_EQ(part->width, 4u);
+  ASSERT_EQ(part->height, 3u);
+  for (int v = 0; v < 3; ++v) {
+    for (int u = 0; u < 4; ++u) EXPECT_EQ(part->at(u, v).x, full->at(u + 2, v + 1).x) << u << "," << v;
+  }
+  EXPECT_THROW(bp::toCloudRegion(msg, bp::PixelBox{0, 0, 7, 4}), std::invalid_argument);
+  EXPECT_THROW(bp::toCloudRegion(msg, bp::PixelBox{-1, 0, 3, 3}), std::invalid_argument);
+}

@@ -2,6 +2,7 @@
 // the organized cloud, is the grasp point; its normal comes from its 3D neighbourhood.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "bag_perception/strategies.h"
@@ -35,5 +36,14 @@ struct BoxGraspResult {
 // kNoValidPixel (no finite point in the box) or kNoCandidate (too few neighbours).
 BoxGraspResult boxCentreGrasp(const Cloud& organized, const PixelBox& box,
                               const BoxGraspConfig& config);
+
+// Every pixel boxCentreGrasp may read for `box` in a width x height image: the box clipped
+// to the image, grown by normal_window_px, clipped again. Converting only this region of a
+// frame (and moving the box by its corner) gives the same result; nullopt when nothing of
+// the box is in the image (boxCentreGrasp then throws on any cloud of that size).
+std::optional<PixelBox> boxGraspRegion(const PixelBox& box, int width, int height, const BoxGraspConfig& config);
+
+// `box` in the coordinates of `region` (its corner moved to the origin).
+PixelBox relativeTo(const PixelBox& box, const PixelBox& region);
 
 }  // namespace bag_perception

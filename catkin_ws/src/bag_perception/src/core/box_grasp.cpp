@@ -1,6 +1,7 @@
 #include "bag_perception/box_grasp.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -104,6 +105,26 @@ BoxGraspResult boxCentreGrasp(const Cloud& organized, const PixelBox& box,
   result.candidate.score = curvature;
   result.candidate.neighbours = static_cast<int>(neighbours.size());
   return result;
+}
+
+std::optional<PixelBox> boxGraspRegion(const PixelBox& box, int width, int height, const BoxGraspConfig& config) {
+  if (box.xmax < box.xmin || box.ymax < box.ymin) return std::nullopt;
+  const int w = config.normal_window_px;
+  // 64-bit: a box bound may be near the int range (checked boxes only promise that).
+  const auto clip = [](long v, int hi) { return static_cast<int>(std::clamp(v, 0L, static_cast<long>(hi - 1))); };
+  if (box.xmax < 0 || box.ymax < 0 || box.xmin >= width || box.ymin >= height) return std::nullopt;
+  return PixelBox{clip(static_cast<long>(std::max(box.xmin, 0)) - w, width),
+                  clip(static_cast<long>(std::max(box.ymin, 0)) - w, height),
+                  clip(static_cast<long>(std::min(box.xmax, width - 1)) + w, width),
+                  clip(static_cast<long>(std::min(box.ymax, height - 1)) + w, height)};
+}
+
+PixelBox relativeTo(const PixelBox& box, const PixelBox& region) {
+  const auto shift = [](int v, int by) {
+    return static_cast<int>(std::clamp(static_cast<long>(v) - by, static_cast<long>(INT_MIN), static_cast<long>(INT_MAX)));
+  };
+  return {shift(box.xmin, region.xmin), shift(box.ymin, region.ymin), shift(box.xmax, region.xmin),
+          shift(box.ymax, region.ymin)};
 }
 
 }  // namespace bag_perception

@@ -70,24 +70,44 @@ uint32_t fieldOffset(const sensor_msgs::PointCloud2& msg, const char* name) {
 // x, y, z read straight from the message's buffer: pcl::fromROSMsg first copies the whole
 // buffer into a pcl::PCLPointCloud2 and then maps fields, two passes over 6.5 MB per
 // 848x480 frame. checkCloudMessage guarantees the offsets and sizes read here.
-Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg) {
+Cloud::Ptr toCloudRegion(const sensor_msgs::PointCloud2& msg, const PixelBox& region) {
+  if (region.xmin < 0 || region.ymin < 0 || region.xmax < region.xmin || region.ymax < region.ymin ||
+      static_cast<uint32_t>(region.xmax) >= msg.width || static_cast<uint32_t>(region.ymax) >= msg.height) {
+    throw std::invalid_argument("region outside the cloud");
+  }
   Cloud::Ptr cloud(new Cloud);
   pcl_conversions::toPCL(msg.header, cloud->header);
   const uint32_t ox = fieldOffset(msg, "x"), oy = fieldOffset(msg, "y"), oz = fieldOffset(msg, "z");
-  cloud->points.resize(static_cast<size_t>(msg.width) * msg.height);
+  const uint32_t width = region.xmax - region.xmin + 1, height = region.ymax - region.ymin + 1;
+  cloud->points.resize(static_cast<size_t>(width) * height);
   Point* out = cloud->points.data();
-  for (uint32_t row = 0; row < msg.height; ++row) {
-    const uint8_t* p = msg.data.data() + static_cast<size_t>(row) * msg.row_step;
-    for (uint32_t col = 0; col < msg.width; ++col, p += msg.point_step, ++out) {
+  for (uint32_t row = region.ymin; row <= static_cast<uint32_t>(region.ymax); ++row) {
+    const uint8_t* p = msg.data.data() + static_cast<size_t>(row) * msg.row_step +
+                       static_cast<size_t>(region.xmin) * msg.point_step;
+    for (uint32_t col = 0; col < width; ++col, p += msg.point_step, ++out) {
       std::memcpy(&out->x, p + ox, sizeof(float));
       std::memcpy(&out->y, p + oy, sizeof(float));
       std::memcpy(&out->z, p + oz, sizeof(float));
     }
   }
-  cloud->width = msg.width;
-  cloud->height = msg.height;
+  cloud->width = width;
+  cloud->height = height;
   cloud->is_dense = msg.is_dense;
   return cloud;
+}
+
+// x, y, z read straight from the message's buffer: pcl::fromROSMsg first copies the whole
+// buffer into a pcl::PCLPointCloud2 and then maps fields, two passes over 6.5 MB per
+// 848x480 frame. checkCloudMessage guarantees the offsets and sizes read here.
+Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg) {
+  if (msg.width == 0 || msg.height == 0) {
+    Cloud::Ptr empty(new Cloud);
+    pcl_conversions::toPCL(msg.header, empty->header);
+    empty->width = msg.width;
+    empty->height = msg.height;
+    return empty;
+  }
+  return toCloudRegion(msg, PixelBox{0, 0, static_cast<int>(msg.width) - 1, static_cast<int>(msg.height) - 1});
 }
 
 bag_msgs::PlaneCoefficients toMsg(const PlaneModel& plane, const std_msgs::Header& header) {

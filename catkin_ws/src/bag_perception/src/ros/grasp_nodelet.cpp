@@ -165,10 +165,16 @@ class GraspNodelet : public nodelet::Nodelet {
     const std::string bad = checkCloudMessage(*cloud_msg);
     if (!bad.empty()) return refuse(&trace, cloud_msg->header, "malformed_cloud", bad + "; dropped");
     try {
+      // Only the pixels the box grasp reads are converted (the box and its normal window),
+      // not the whole frame; outside the image the full cloud gives the core's error.
       const PixelBox box = toPixelBox(detectionBox(*best));
-      const Cloud::Ptr cloud = toCloud(*cloud_msg);
+      const auto region = cloud_msg->height > 1 ? boxGraspRegion(box, cloud_msg->width, cloud_msg->height,
+                                                                  config_.grasp.box)
+                                                : std::nullopt;
+      const Cloud::Ptr cloud = region ? toCloudRegion(*cloud_msg, *region) : toCloud(*cloud_msg);
       trace.step("to_cloud");
-      const BoxGraspResult result = boxCentreGrasp(*cloud, box, config_.grasp.box);
+      const BoxGraspResult result =
+          boxCentreGrasp(*cloud, region ? relativeTo(box, *region) : box, config_.grasp.box);
       trace.step("grasp");
       const bool sent = publish({result.candidate}, cloud_msg->header);
       trace.step("tf_publish");

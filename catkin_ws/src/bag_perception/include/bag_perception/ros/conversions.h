@@ -12,6 +12,7 @@
 #include <ros/time.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include "bag_perception/box_grasp.h"
 #include "bag_perception/input_checks.h"
 #include "bag_perception/strategies.h"
 #include "bag_perception/types.h"
@@ -34,6 +35,9 @@ DetectionBox detectionBox(const bag_msgs::BoundingBox& box);
 
 // Call checkCloudMessage first. Keeps width/height (organized clouds stay organized).
 Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg);
+// Only the pixels of `region` (inclusive bounds inside the image) of an organized cloud, as
+// an organized cloud of the region's size: what yolo_box reads, without the whole frame.
+Cloud::Ptr toCloudRegion(const sensor_msgs::PointCloud2& msg, const PixelBox& region);
 
 bag_msgs::PlaneCoefficients toMsg(const PlaneModel& plane, const std_msgs::Header& header);
 // Unit normal; throws kMalformedTable on a plane checkPlaneMessage refuses.
