@@ -237,6 +237,11 @@ def run_config(name, args, out_dir, frames, warmup, rss_log=None):
             time.sleep(0.5)
         cpu0, n0, t0 = {n: proc_cpu_s(ps.pids()[n]) for n in watched}, published(), time.monotonic()
         sample_until(ps, watched, max(1.0, (frames - n0) / args.rate - 1.5 - (warmup if n0 == 0 else 0)), rss_log)
+        # A starved core makes the replay skip ticks: sample until it has published them all.
+        last, deadline = -1, time.monotonic() + 600
+        while published() != last and time.monotonic() < deadline:
+            last = published()
+            sample_until(ps, watched, 2.5, rss_log)
         cpu = {n: proc_cpu_s(ps.pids()[n]) - cpu0[n] for n in watched if n in ps.pids()}
         measured_frames = max(1, published() - n0)
         time.sleep(3.0)  # the last frames settle, the tracer writes

@@ -136,10 +136,23 @@ TEST(TracerStatistics, NearestRankPercentile) {
   EXPECT_TRUE(std::isnan(bp::percentile({}, 50)));
 }
 
+TEST(TracerStatistics, HistogramPercentilesWithinOnePercent) {
+  bp::DurationHistogram h;
+  EXPECT_TRUE(std::isnan(h.percentile(50)));
+  for (int i = 1; i <= 1000; ++i) h.add(0.1 * i);  // 0.1 .. 100 ms
+  EXPECT_NEAR(h.percentile(50), 50.0, 0.5);
+  EXPECT_NEAR(h.percentile(99), 99.0, 0.99);
+  EXPECT_NEAR(h.percentile(0), 0.1, 0.001);
+  EXPECT_NEAR(h.mean(), 50.05, 1e-9);
+  EXPECT_EQ(h.count(), 1000);
+  h.add(5e6);  // beyond the last bin: counted there, not lost
+  EXPECT_EQ(h.count(), 1001);
+}
+
 TEST(TracerStatistics, LatencyDropsAndErrorsPerStage) {
   constexpr int64_t ms = 1000000;
-  bp::StreamTracer t("replay", 0.1);  // the first 100 ms are warm-up
-  // 40 frames at 10 Hz from t = 1 s; warm-up keeps frames 0 (1.0 s) out, frame 1 (1.1 s) in.
+  bp::StreamTracer t("replay", 0.1, 0.5);  // 100 ms warm-up, frames settle 0.5 s after publishing
+  // 40 frames at 10 Hz from t = 1 s; warm-up keeps frame 0 (1.0 s) out, frame 1 (1.1 s) in.
   for (int k = 0; k < 40; ++k) {
     const int64_t stamp = 1000 * ms + k * 100 * ms;
     t.add({"replay", stamp, stamp, stamp, 0, "published", {}});
@@ -150,28 +163,35 @@ TEST(TracerStatistics, LatencyDropsAndErrorsPerStage) {
              {{"to_cloud", 1 * ms}, {"grasp", k * ms}}});
     }
   }
-  // A second report of a frame does not count twice.
+  // A second report of a settled frame is late, not counted twice.
   t.add({"/grasp_ne", 1000 * ms + 100 * ms, 0, 0, 0, "pose", {}});
-  const nlohmann::json j = t.summary(500 * ms);
-  // Frames 1..39 are in the window; frames after 3.9 s - 0.5 s = 3.4 s (k > 34) are unsettled.
+  nlohmann::json j = t.summary();
+  // Frames 1..39 are in the window; up to 3.9 s - 0.5 s = 3.4 s (k <= 34) they settled.
   EXPECT_EQ(j["published"], 39);
   EXPECT_NEAR(j["published_rate_hz"].get<double>(), 10.0, 1e-6);
   EXPECT_EQ(j["settled"], 34);  // k = 1..34
-  const auto& s = j["stages"]["/grasp_ne"];
+  auto s = j["stages"]["/grasp_ne"];
   // k in 1..34 with k % 10 == 3: 3, 13, 23, 33 dropped.
   EXPECT_EQ(s["dropped"], 4);
   EXPECT_EQ(s["answered"], 30);
+  EXPECT_EQ(s["late"], 1);
   // errors: k in 1..34, k % 7 == 0, k % 10 != 3: 7, 14, 21, 28 -> 4.
   EXPECT_EQ(s["errors"]["no_cluster"], 4);
   EXPECT_EQ(s["outputs"], 26);
-  EXPECT_DOUBLE_EQ(s["wait_ms_p50"].get<double>(), 5.0);
-  EXPECT_DOUBLE_EQ(s["cpu_ms_mean"].get<double>(), 2.0);
+  EXPECT_NEAR(s["wait_ms_p50"].get<double>(), 5.0, 0.05);
+  EXPECT_NEAR(s["cpu_ms_mean"].get<double>(), 2.0, 1e-9);
   // Work = k ms over the 30 answered k; latency = 5 + k ms. The nearest-rank median of
   // {1,2,4,...,12,14,...,22,24,...,32,34} (30 values) is the 15th: 17.
-  EXPECT_DOUBLE_EQ(s["work_ms_p50"].get<double>(), 17.0);
-  EXPECT_DOUBLE_EQ(s["latency_ms_p50"].get<double>(), 22.0);
-  EXPECT_DOUBLE_EQ(s["latency_ms_p99"].get<double>(), 39.0);
-  EXPECT_DOUBLE_EQ(s["steps_ms_p50"]["to_cloud"].get<double>(), 1.0);
-  EXPECT_DOUBLE_EQ(s["steps_ms_p50"]["grasp"].get<double>(), 17.0);
+  EXPECT_NEAR(s["work_ms_p50"].get<double>(), 17.0, 0.17);
+  EXPECT_NEAR(s["latency_ms_p50"].get<double>(), 22.0, 0.22);
+  EXPECT_NEAR(s["latency_ms_p99"].get<double>(), 39.0, 0.39);
+  EXPECT_NEAR(s["steps_ms_p50"]["to_cloud"].get<double>(), 1.0, 0.01);
+  EXPECT_NEAR(s["steps_ms_p50"]["grasp"].get<double>(), 17.0, 0.17);
   EXPECT_NEAR(s["answered_rate_hz"].get<double>(), 10.0 * 30 / 34, 1e-6);
+  // The stream's end: advancing the clock settles the rest (k = 35..39, 39 % 10 != 3).
+  t.advance(1000 * ms + 39 * 100 * ms + 500 * ms);
+  j = t.summary();
+  EXPECT_EQ(j["settled"], 39);
+  EXPECT_EQ(j["stages"]["/grasp_ne"]["answered"], 35);
+  EXPECT_EQ(j["stages"]["/grasp_ne"]["dropped"], 4);
 }

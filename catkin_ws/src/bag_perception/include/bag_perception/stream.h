@@ -2,6 +2,7 @@
 // per-frame latency statistics. The CloudReplay and StreamTracer nodelets wrap these.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -69,29 +70,53 @@ struct StageRecord {
   std::vector<std::pair<std::string, int64_t>> steps;  // optional breakdown: name, wall ns
 };
 
-// Collects StageRecords against the frames the source published (stage `source`). A
-// frame the source published but a stage never reported is dropped for that stage.
-// Frames stamped within `warmup_s` of the first published one are left out.
+// Counts of durations in log-spaced bins (1 % wide, 1 us to 1000 s): percentiles within
+// 1 % in constant memory, so a soak of any length does not grow the tracer.
+class DurationHistogram {
+ public:
+  void add(double ms);
+  double percentile(double q) const;  // NaN when empty
+  double mean() const { return count_ ? sum_ / static_cast<double>(count_) : NAN; }
+  int64_t count() const { return count_; }
+
+ private:
+  std::vector<uint32_t> bins_;
+  int64_t count_ = 0;
+  double sum_ = 0;
+};
+
+// Collects StageRecords against the frames the source (stage `source`) published. A frame
+// is settled `settle_s` after it was published: then each stage either reported it
+// (answered) or dropped it, and its record is folded into histograms and counts; nothing
+// per frame is kept after that. Frames stamped within `warmup_s` of the first published
+// one are left out. Reports arriving after their frame settled are counted as late.
 class StreamTracer {
  public:
-  explicit StreamTracer(std::string source = "replay", double warmup_s = 0.0);
+  StreamTracer(std::string source = "replay", double warmup_s = 0.0, double settle_s = 2.0);
   void add(const StageRecord& record);
-  // Per stage: answered, poses, errors by cause, dropped, latency (stamp -> done) p50/p99,
-  // queue wait (stamp -> received) and processing (received -> done) p50, CPU ms mean,
-  // and the p50 of each reported step.
-  // Frames stamped after `settle_ns` before the last published one are not yet counted
-  // as dropped (they may be in flight).
-  nlohmann::json summary(int64_t settle_ns = 500000000) const;
+  // Settles the frames published up to now_ns - settle (a stream's end has no later frame).
+  void advance(int64_t now_ns);
+  // Per stage: answered, outputs, errors by cause, dropped, late, latency (stamp -> done)
+  // p50/p99, queue wait (stamp -> received) and processing (received -> done) p50, CPU ms
+  // mean and p50, each step's p50; published and settled frame counts and rates.
+  nlohmann::json summary() const;
 
  private:
   struct Stage {
-    std::map<int64_t, StageRecord> frames;  // by stamp; the first report counts
+    std::map<int64_t, StageRecord> pending;  // unsettled frames only, by stamp
+    int64_t answered = 0, outputs = 0, late = 0;
+    std::map<std::string, int64_t> errors;
+    DurationHistogram latency, wait, work, cpu;
+    std::map<std::string, DurationHistogram> steps;
   };
   bool inWindow(int64_t stamp_ns) const;
+  void settle(int64_t stamp_ns);
   std::string source_;
-  int64_t warmup_ns_;
+  int64_t warmup_ns_, settle_ns_;
   std::optional<int64_t> first_published_;
-  std::vector<int64_t> published_;
+  std::vector<int64_t> unsettled_;  // published, not yet settled (ascending)
+  int64_t published_ = 0, settled_ = 0;
+  int64_t first_in_window_ = 0, last_published_ = 0;
   std::map<std::string, Stage> stages_;
 };
 

@@ -97,8 +97,38 @@ double percentile(std::vector<double> samples, double q) {
   return samples[i - 1];
 }
 
-StreamTracer::StreamTracer(std::string source, double warmup_s)
-    : source_(std::move(source)), warmup_ns_(static_cast<int64_t>(warmup_s * 1e9)) {}
+namespace {
+constexpr double kMinMs = 1e-3, kGrowth = 1.01;
+constexpr int kBins = 2100;  // 1e-3 * 1.01^2100 ms > 1000 s
+double ms(int64_t ns) { return static_cast<double>(ns) * 1e-6; }
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+}  // namespace
+
+void DurationHistogram::add(double value_ms) {
+  if (bins_.empty()) bins_.assign(kBins, 0);
+  const double v = std::max(value_ms, kMinMs);
+  const int bin = std::min(kBins - 1, static_cast<int>(std::log(v / kMinMs) / std::log(kGrowth)));
+  ++bins_[bin];
+  ++count_;
+  sum_ += value_ms;
+}
+
+double DurationHistogram::percentile(double q) const {
+  if (count_ == 0) return NAN;
+  // Nearest rank, reported as the geometric centre of its bin (within 0.5 % of the value).
+  const auto rank = static_cast<int64_t>(std::clamp(std::ceil(q / 100.0 * count_), 1.0, static_cast<double>(count_)));
+  int64_t seen = 0;
+  for (int b = 0; b < kBins; ++b) {
+    seen += bins_[b];
+    if (seen >= rank) return kMinMs * std::pow(kGrowth, b + 0.5);
+  }
+  return NAN;
+}
+
+StreamTracer::StreamTracer(std::string source, double warmup_s, double settle_s)
+    : source_(std::move(source)),
+      warmup_ns_(static_cast<int64_t>(warmup_s * 1e9)),
+      settle_ns_(static_cast<int64_t>(settle_s * 1e9)) {}
 
 bool StreamTracer::inWindow(int64_t stamp_ns) const {
   return first_published_ && stamp_ns >= *first_published_ + warmup_ns_;
@@ -107,69 +137,76 @@ bool StreamTracer::inWindow(int64_t stamp_ns) const {
 void StreamTracer::add(const StageRecord& r) {
   if (r.stage == source_) {
     if (!first_published_) first_published_ = r.stamp_ns;
-    if (inWindow(r.stamp_ns)) published_.push_back(r.stamp_ns);
+    if (!inWindow(r.stamp_ns)) return;
+    if (published_++ == 0) first_in_window_ = r.stamp_ns;
+    last_published_ = r.stamp_ns;
+    unsettled_.push_back(r.stamp_ns);
+    advance(r.stamp_ns);
     return;
   }
   if (!inWindow(r.stamp_ns)) return;
-  stages_[r.stage].frames.emplace(r.stamp_ns, r);
-}
-
-namespace {
-double ms(int64_t ns) { return static_cast<double>(ns) * 1e-6; }
-double mean(const std::vector<double>& v) {
-  return v.empty() ? std::numeric_limits<double>::quiet_NaN() : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-}
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-}  // namespace
-
-nlohmann::json StreamTracer::summary(int64_t settle_ns) const {
-  nlohmann::json out;
-  const int64_t last = published_.empty() ? 0 : published_.back();
-  std::vector<int64_t> settled;  // published frames old enough to have been answered
-  for (int64_t s : published_) {
-    if (s <= last - settle_ns) settled.push_back(s);
+  Stage& stage = stages_[r.stage];
+  const bool unsettled = std::binary_search(unsettled_.begin(), unsettled_.end(), r.stamp_ns);
+  if (unsettled) {
+    stage.pending.emplace(r.stamp_ns, r);  // the first report of a frame counts
+  } else if (r.stamp_ns <= last_published_) {
+    ++stage.late;
   }
-  out["published"] = published_.size();
-  const double span_s = published_.size() > 1 ? ms(published_.back() - published_.front()) * 1e-3 : 0.0;
-  out["published_rate_hz"] = number(span_s > 0 ? (published_.size() - 1) / span_s : NAN);
-  out["settled"] = settled.size();
-  for (const auto& [name, stage] : stages_) {
-    std::vector<double> latency, wait, work, cpu;
-    std::map<std::string, std::vector<double>> steps;
-    nlohmann::json errors = nlohmann::json::object();
-    int64_t poses = 0, answered = 0;
-    for (int64_t s : settled) {
-      const auto it = stage.frames.find(s);
-      if (it == stage.frames.end()) continue;
-      const StageRecord& r = it->second;
-      ++answered;
-      latency.push_back(ms(r.done_ns - r.stamp_ns));
-      wait.push_back(ms(r.received_ns - r.stamp_ns));
-      work.push_back(ms(r.done_ns - r.received_ns));
-      cpu.push_back(ms(r.cpu_ns));
-      for (const auto& [step, step_ns] : r.steps) steps[step].push_back(ms(step_ns));
-      if (r.outcome == "pose" || r.outcome == "published") {
-        ++poses;
-      } else {
-        errors[r.outcome] = errors.value(r.outcome, 0) + 1;
-      }
+}
+
+void StreamTracer::advance(int64_t now_ns) {
+  size_t n = 0;
+  while (n < unsettled_.size() && unsettled_[n] <= now_ns - settle_ns_) settle(unsettled_[n++]);
+  unsettled_.erase(unsettled_.begin(), unsettled_.begin() + static_cast<std::ptrdiff_t>(n));
+}
+
+void StreamTracer::settle(int64_t stamp) {
+  ++settled_;
+  for (auto& entry : stages_) {
+    Stage& s = entry.second;
+    const auto it = s.pending.find(stamp);
+    if (it == s.pending.end()) continue;  // dropped: counted as settled_ - answered
+    const StageRecord& r = it->second;
+    ++s.answered;
+    s.latency.add(ms(r.done_ns - r.stamp_ns));
+    s.wait.add(ms(r.received_ns - r.stamp_ns));
+    s.work.add(ms(r.done_ns - r.received_ns));
+    s.cpu.add(ms(r.cpu_ns));
+    for (const auto& [step, step_ns] : r.steps) s.steps[step].add(ms(step_ns));
+    if (r.outcome == "pose" || r.outcome == "published") {
+      ++s.outputs;
+    } else {
+      ++s.errors[r.outcome];
     }
+    s.pending.erase(it);
+  }
+}
+
+nlohmann::json StreamTracer::summary() const {
+  nlohmann::json out;
+  out["published"] = published_;
+  const double span_s = published_ > 1 ? ms(last_published_ - first_in_window_) * 1e-3 : 0.0;
+  const double rate = span_s > 0 ? (published_ - 1) / span_s : NAN;
+  out["published_rate_hz"] = number(rate);
+  out["settled"] = settled_;
+  out["stages"] = nlohmann::json::object();
+  for (const auto& [name, s] : stages_) {
     nlohmann::json& j = out["stages"][name];
-    j["answered"] = answered;
-    j["outputs"] = poses;
-    j["errors"] = errors;
-    j["dropped"] = static_cast<int64_t>(settled.size()) - answered;
-    // Sustained rate: the published rate times the share of frames this stage answered.
-    const double share = settled.empty() ? NAN : static_cast<double>(answered) / settled.size();
-    j["answered_rate_hz"] = number(span_s > 0 ? share * (published_.size() - 1) / span_s : NAN);
-    j["latency_ms_p50"] = number(percentile(latency, 50));
-    j["latency_ms_p99"] = number(percentile(latency, 99));
-    j["wait_ms_p50"] = number(percentile(wait, 50));
-    j["work_ms_p50"] = number(percentile(work, 50));
-    j["cpu_ms_mean"] = number(mean(cpu));
-    j["cpu_ms_p50"] = number(percentile(cpu, 50));
+    j["answered"] = s.answered;
+    j["outputs"] = s.outputs;
+    j["errors"] = s.errors;
+    j["dropped"] = settled_ - s.answered;
+    j["late"] = s.late;
+    // Sustained rate: the published rate times the share of settled frames answered.
+    j["answered_rate_hz"] = number(settled_ ? rate * s.answered / settled_ : NAN);
+    j["latency_ms_p50"] = number(s.latency.percentile(50));
+    j["latency_ms_p99"] = number(s.latency.percentile(99));
+    j["wait_ms_p50"] = number(s.wait.percentile(50));
+    j["work_ms_p50"] = number(s.work.percentile(50));
+    j["cpu_ms_mean"] = number(s.cpu.mean());
+    j["cpu_ms_p50"] = number(s.cpu.percentile(50));
     j["steps_ms_p50"] = nlohmann::json::object();
-    for (const auto& [step, values] : steps) j["steps_ms_p50"][step] = number(percentile(values, 50));
+    for (const auto& [step, h] : s.steps) j["steps_ms_p50"][step] = number(h.percentile(50));
   }
   return out;
 }

@@ -32,7 +32,7 @@ class StreamTracerNodelet : public nodelet::Nodelet {
       NODELET_FATAL_STREAM("refusing to start: " << problem);
       throw std::invalid_argument(problem);
     }
-    tracer_ = std::make_unique<StreamTracer>("replay", warmup_);
+    tracer_ = std::make_unique<StreamTracer>("replay", warmup_, settle_);
     trace_sub_ = nh.subscribe("perception_trace", 1000, &StreamTracerNodelet::onTrace, this);
     for (const std::string& topic : taps_) {
       tap_subs_.push_back(nh.subscribe<sensor_msgs::PointCloud2>(
@@ -48,6 +48,8 @@ class StreamTracerNodelet : public nodelet::Nodelet {
     pnh.param("warmup", warmup_, warmup_);
     if (!(warmup_ >= 0)) return "parameter " + pnh.resolveName("warmup") + " must be >= 0";
     pnh.param("taps", taps_, taps_);
+    std::string problem = readPositive(pnh, "settle", &settle_);
+    if (!problem.empty()) return problem;
     return readPositive(pnh, "write_period", &write_period_);
   }
 
@@ -72,6 +74,7 @@ class StreamTracerNodelet : public nodelet::Nodelet {
     const std::string tmp = report_ + ".tmp";
     {
       std::ofstream out(tmp);
+      tracer_->advance(static_cast<int64_t>(ros::Time::now().toNSec()));
       out << tracer_->summary().dump(1) << "\n";
       if (!out) {
         NODELET_ERROR_STREAM_THROTTLE(10.0, "cannot write " << tmp);
@@ -82,7 +85,7 @@ class StreamTracerNodelet : public nodelet::Nodelet {
   }
 
   std::string report_;
-  double warmup_ = 2.0, write_period_ = 1.0;
+  double warmup_ = 2.0, write_period_ = 1.0, settle_ = 2.0;
   std::vector<std::string> taps_;
   std::unique_ptr<StreamTracer> tracer_;
   ros::Subscriber trace_sub_;
