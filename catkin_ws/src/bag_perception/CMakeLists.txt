@@ -60,7 +60,10 @@ target_include_directories(bag_perception_nodelets PUBLIC ${catkin_INCLUDE_DIRS}
 target_link_libraries(bag_perception_nodelets bag_perception_core ${catkin_LIBRARIES})
 add_dependencies(bag_perception_nodelets ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS bag_perception_core bag_perception_nodelets grasp_cli pipeline_bench
+add_executable(conversion_bench src/tools/conversion_bench.cpp)
+target_link_libraries(conversion_bench bag_perception_nodelets ${catkin_LIBRARIES})
+
+install(TARGETS bag_perception_core bag_perception_nodelets grasp_cli pipeline_bench conversion_bench
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -306,6 +306,15 @@ def core_times(args, out_dir):
     return med
 
 
+def conversion_times(args):
+    """conversion_bench (beside pipeline_bench) on one frame: fromROSMsg vs toCloud vs a box window."""
+    exe = Path(args.pipeline_bench).with_name("conversion_bench")
+    pcd = sorted(Path(args.frames_dir).glob("big_t00*.pcd"))[0]
+    out = subprocess.run(["nice", "-n", "19", "taskset", "-c", MANAGER_CPU, str(exe), str(pcd)], check=True,
+                         capture_output=True, text=True).stdout
+    return json.loads(out)
+
+
 # ---------------------------------------------------------------- reports
 def fmt(v, digits=1):
     return "–" if v is None or v != v else f"{v:.{digits}f}"
@@ -391,9 +400,16 @@ def write_bench_report(out_dir, results, core, args):
               "| tap | answered | p50 ms | p99 ms |", "|---|---:|---:|---:|"]
     lines += [f"| `{n}` | {s['answered']} | {fmt(s['latency_ms_p50'])} | {fmt(s['latency_ms_p99'])} |"
               for n, s in sorted(a.get("stages", {}).items())]
+    conv = core.get("conversion", {})
     lines += ["", "Core reference: `pipeline_bench --repeat 5` on 4 of the same frames, pinned to the manager's "
               "core, in this run (median over the frames of the per-frame medians, preprocessing + grasp): "
-              + ", ".join(f"{k} {fmt(v)} ms" for k, v in core.items()), ""]
+              + ", ".join(f"{k} {fmt(v)} ms" for k, v in core.items() if k != "conversion"), "",
+              "## Message → core cloud (`conversion_bench`, one frame, median of 31, alternating, this run)", "",
+              "| pcl::fromROSMsg (before) | toCloud (x/y/z from the buffer) | toCloud into a reused buffer "
+              "(Preprocess) | 110×110 box window (yolo_box) |", "|---:|---:|---:|---:|",
+              f"| {fmt(conv.get('fromROSMsg_ms'), 2)} ms | {fmt(conv.get('toCloud_ms'), 2)} ms | "
+              f"{fmt(conv.get('toCloud_reused_buffer_ms'), 2)} ms | {fmt(conv.get('toCloudRegion_110x110_ms'), 3)} ms |",
+              ""]
     (out_dir / "stream.md").write_text("\n".join(lines))
     (out_dir / "stream.json").write_text(json.dumps({"results": results, "core_ms": core}, indent=1))
     print("\n".join(lines))
@@ -461,6 +477,7 @@ def main():
         results[name] = run_config(name, args, args.out, frames, args.warmup)
     if args.pipeline_bench:
         core = core_times(args, args.out)
+        core["conversion"] = conversion_times(args)
     if len(results) < 4:
         print(json.dumps(results, indent=1))
         return

@@ -275,3 +275,17 @@ TEST(Conversions, ToCloudRegionIsTheCropOfToCloud) {
   EXPECT_THROW(bp::toCloudRegion(msg, bp::PixelBox{0, 0, 7, 4}), std::invalid_argument);
   EXPECT_THROW(bp::toCloudRegion(msg, bp::PixelBox{-1, 0, 3, 3}), std::invalid_argument);
 }
+
+TEST(Conversions, ToCloudReusesAnUnsharedBuffer) {
+  const sensor_msgs::PointCloud2 msg = goodCloud(6, 4);
+  bp::Cloud::Ptr buffer;
+  const bp::Cloud* first = bp::toCloud(msg, &buffer).get();
+  EXPECT_EQ(buffer.get(), first);
+  EXPECT_EQ(bp::toCloud(msg, &buffer).get(), first);  // nobody else holds it: refilled
+  const bp::Cloud::Ptr held = buffer;                 // a consumer keeps the last cloud ...
+  const bp::Cloud::Ptr next = bp::toCloud(msg, &buffer);
+  EXPECT_NE(next.get(), first);  // ... so the next frame gets a new one
+  EXPECT_EQ(held->at(5, 3).z, 3.0f);
+  EXPECT_EQ(next->size(), 24u);
+  EXPECT_EQ(next->at(5, 3).z, 3.0f);
+}

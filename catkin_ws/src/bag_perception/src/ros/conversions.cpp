@@ -70,12 +70,13 @@ uint32_t fieldOffset(const sensor_msgs::PointCloud2& msg, const char* name) {
 // x, y, z read straight from the message's buffer: pcl::fromROSMsg first copies the whole
 // buffer into a pcl::PCLPointCloud2 and then maps fields, two passes over 6.5 MB per
 // 848x480 frame. checkCloudMessage guarantees the offsets and sizes read here.
-Cloud::Ptr toCloudRegion(const sensor_msgs::PointCloud2& msg, const PixelBox& region) {
+Cloud::Ptr toCloudRegion(const sensor_msgs::PointCloud2& msg, const PixelBox& region, Cloud::Ptr* reuse) {
   if (region.xmin < 0 || region.ymin < 0 || region.xmax < region.xmin || region.ymax < region.ymin ||
       static_cast<uint32_t>(region.xmax) >= msg.width || static_cast<uint32_t>(region.ymax) >= msg.height) {
     throw std::invalid_argument("region outside the cloud");
   }
-  Cloud::Ptr cloud(new Cloud);
+  Cloud::Ptr cloud = reuse != nullptr && *reuse && reuse->use_count() == 1 ? *reuse : Cloud::Ptr(new Cloud);
+  if (reuse != nullptr) *reuse = cloud;
   pcl_conversions::toPCL(msg.header, cloud->header);
   const uint32_t ox = fieldOffset(msg, "x"), oy = fieldOffset(msg, "y"), oz = fieldOffset(msg, "z");
   const uint32_t width = region.xmax - region.xmin + 1, height = region.ymax - region.ymin + 1;
@@ -99,7 +100,9 @@ Cloud::Ptr toCloudRegion(const sensor_msgs::PointCloud2& msg, const PixelBox& re
 // x, y, z read straight from the message's buffer: pcl::fromROSMsg first copies the whole
 // buffer into a pcl::PCLPointCloud2 and then maps fields, two passes over 6.5 MB per
 // 848x480 frame. checkCloudMessage guarantees the offsets and sizes read here.
-Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg) {
+Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg) { return toCloud(msg, nullptr); }
+
+Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg, Cloud::Ptr* reuse) {
   if (msg.width == 0 || msg.height == 0) {
     Cloud::Ptr empty(new Cloud);
     pcl_conversions::toPCL(msg.header, empty->header);
@@ -107,7 +110,8 @@ Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg) {
     empty->height = msg.height;
     return empty;
   }
-  return toCloudRegion(msg, PixelBox{0, 0, static_cast<int>(msg.width) - 1, static_cast<int>(msg.height) - 1});
+  return toCloudRegion(msg, PixelBox{0, 0, static_cast<int>(msg.width) - 1, static_cast<int>(msg.height) - 1},
+                       reuse);
 }
 
 bag_msgs::PlaneCoefficients toMsg(const PlaneModel& plane, const std_msgs::Header& header) {

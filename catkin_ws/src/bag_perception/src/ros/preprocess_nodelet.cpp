@@ -94,7 +94,8 @@ class PreprocessNodelet : public nodelet::Nodelet {
       return trace.finish(msg->header, "malformed_cloud");
     }
     try {
-      Cloud::Ptr cloud = toCloud(*msg);
+      // Fusion keeps past clouds in its window, so only without it is the buffer reused.
+      Cloud::Ptr cloud = config_.fusion.frames > 1 ? toCloud(*msg) : toCloud(*msg, &input_buffer_);
       trace.step("to_cloud");
       // Depth fusion over the last fusion_frames organized clouds (1 = off).
       if (config_.fusion.frames > 1 && cloud->isOrganized()) cloud = fusion_->push(cloud);
@@ -119,6 +120,7 @@ class PreprocessNodelet : public nodelet::Nodelet {
   PipelineConfig config_;
   std::unique_ptr<CauseThrottledLog> log_;
   std::unique_ptr<TemporalFusion> fusion_;
+  Cloud::Ptr input_buffer_;  // the last frame's cloud, refilled by the next
   ros::Subscriber cloud_sub_, exclude_sub_, clear_sub_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;

@@ -35,9 +35,12 @@ DetectionBox detectionBox(const bag_msgs::BoundingBox& box);
 
 // Call checkCloudMessage first. Keeps width/height (organized clouds stay organized).
 Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg);
+// The same into `*reuse` when nobody else holds it (its memory is kept: no allocation and
+// page faults per frame for a stream of equal-size clouds); else into a new cloud.
+Cloud::Ptr toCloud(const sensor_msgs::PointCloud2& msg, Cloud::Ptr* reuse);
 // Only the pixels of `region` (inclusive bounds inside the image) of an organized cloud, as
 // an organized cloud of the region's size: what yolo_box reads, without the whole frame.
-Cloud::Ptr toCloudRegion(const sensor_msgs::PointCloud2& msg, const PixelBox& region);
+Cloud::Ptr toCloudRegion(const sensor_msgs::PointCloud2& msg, const PixelBox& region, Cloud::Ptr* reuse = nullptr);
 
 bag_msgs::PlaneCoefficients toMsg(const PlaneModel& plane, const std_msgs::Header& header);
 // Unit normal; throws kMalformedTable on a plane checkPlaneMessage refuses.
