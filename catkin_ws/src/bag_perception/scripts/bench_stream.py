@@ -155,12 +155,15 @@ def proc_rss_mb(pid):
     return float("nan")
 
 
-def sample_until(ps, watched, seconds, rss_log=None):
-    """Sleeps `seconds`, sampling RSS of `watched` processes every second."""
+def sample_until(ps, watched, seconds, rss_log=None, published=None):
+    """Sleeps `seconds`, sampling RSS of `watched` processes (and the frames published so
+    far) every second; t counts from the first sample of the log."""
     t0 = time.monotonic()
     while time.monotonic() - t0 < seconds:
         if rss_log is not None:
-            row = {"t": time.monotonic() - t0}
+            if not rss_log:
+                rss_log.append({"start": time.monotonic()})
+            row = {"t": time.monotonic() - rss_log[0]["start"], "published": published() if published else 0}
             for name in watched:
                 pid = ps.pids().get(name)
                 if pid:
@@ -236,12 +239,13 @@ def run_config(name, args, out_dir, frames, warmup, rss_log=None):
         while published() == 0 and time.monotonic() < deadline:  # loading, start delay, warm-up
             time.sleep(0.5)
         cpu0, n0, t0 = {n: proc_cpu_s(ps.pids()[n]) for n in watched}, published(), time.monotonic()
-        sample_until(ps, watched, max(1.0, (frames - n0) / args.rate - 1.5 - (warmup if n0 == 0 else 0)), rss_log)
+        sample_until(ps, watched, max(1.0, (frames - n0) / args.rate - 1.5 - (warmup if n0 == 0 else 0)), rss_log,
+                     published)
         # A starved core makes the replay skip ticks: sample until it has published them all.
         last, deadline = -1, time.monotonic() + 600
         while published() != last and time.monotonic() < deadline:
             last = published()
-            sample_until(ps, watched, 2.5, rss_log)
+            sample_until(ps, watched, 2.5, rss_log, published)
         cpu = {n: proc_cpu_s(ps.pids()[n]) - cpu0[n] for n in watched if n in ps.pids()}
         measured_frames = max(1, published() - n0)
         time.sleep(3.0)  # the last frames settle, the tracer writes
@@ -416,19 +420,28 @@ def write_bench_report(out_dir, results, core, args):
 
 
 def write_soak_report(report_dir, summary, rss, args):
-    names = [k for k in rss[0] if k != "t"] if rss else []
+    rss = [r for r in rss if "t" in r]
+    # The end of the stream: the first sample that saw every frame published (later ones
+    # are the idle processes after it).
+    total = max((r["published"] for r in rss), default=0)
+    end_at = next((i for i, r in enumerate(rss) if r["published"] >= total), len(rss) - 1)
+    rss = rss[:end_at + 1]
+    names = [k for k in rss[0] if k not in ("t", "published")] if rss else []
     lines = ["# Soak (`make soak`)", "",
              f"{summary['published']} frames published at {args.rate:.0f} Hz ({args.frames} requested) by "
              "CloudReplay into one manager with Preprocess (keep 0.25 and 1.0), every Grasp strategy and the "
              "StreamTracer; the detector as its own process. RSS sampled every second.", "", machine_note(), "",
-             "| process | RSS at 60 s (MB) | RSS at end (MB) | growth (MB) | max (MB) |", "|---|---:|---:|---:|---:|"]
+             "| process | RSS at 60 s (MB) | RSS at the last frame (MB) | growth (MB) | max (MB) | RSS of the last 60 s: min – max |",
+             "|---|---:|---:|---:|---:|---|"]
     growth = {}
     for n in names:
         series = [(r["t"], r[n]) for r in rss if n in r]
         at60 = next((v for t, v in series if t >= 60.0), series[0][1])
         end = series[-1][1]
         growth[n] = end - at60
-        lines.append(f"| {n} | {at60:.1f} | {end:.1f} | {end - at60:+.1f} | {max(v for _, v in series):.1f} |")
+        tail = [v for t, v in series if t >= series[-1][0] - 60]
+        lines.append(f"| {n} | {at60:.1f} | {end:.1f} | {end - at60:+.1f} | {max(v for _, v in series):.1f} | "
+                     f"{min(tail):.1f} – {max(tail):.1f} |")
     lines += ["", f"Goal: growth < 5 MB per process: **{'met' if all(g < 5 for g in growth.values()) else 'NOT met'}**.",
               "", "| strategy | answered (pose or named error) | poses | named errors | dropped |",
               "|---|---:|---:|---|---:|"]
