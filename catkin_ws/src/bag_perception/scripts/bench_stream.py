@@ -275,10 +275,14 @@ def start_anchor_pcl_ros(ps, report, warmup):
                                    "_filter_limit_min:=0.0", "_filter_limit_max:=10.0"]),
         ("pcl/SACSegmentation", "sac", ["~input:=/pt/output", "_model_type:=0", "_method_type:=0",
                                         "_distance_threshold:=0.01", "_max_iterations:=200"]),
-        ("pcl/ExtractIndices", "ei", ["~input:=/pt/output", "~indices:=/sac/inliers", "_negative:=true"]),
-        ("pcl/VoxelGrid", "vg", ["~input:=/ei/output", "_leaf_size:=0.005", "_filter_field_name:=''"]),
+        # Its exact-time pairing of cloud and inliers needs a queue that outlasts the RANSAC.
+        ("pcl/ExtractIndices", "ei", ["~input:=/pt/output", "~indices:=/sac/inliers", "_negative:=true",
+                                      "_use_indices:=true", "_max_queue_size:=30"]),
+        ("pcl/VoxelGrid", "vg", ["~input:=/ei/output", "_leaf_size:=0.005", "_filter_field_name:=z",
+                                 "_filter_limit_min:=-100.0", "_filter_limit_max:=100.0"]),
         ("pcl/EuclideanClusterExtraction", "ece", ["~input:=/vg/output", "_cluster_tolerance:=0.02",
-                                                   "_cluster_min_size:=30", "_cluster_max_size:=1000000"]),
+                                                   "_cluster_min_size:=30", "_cluster_max_size:=1000000",
+                                                   "_spatial_locator:=0"]),
     ]
     for ntype, name, args in chain:
         ps.spawn(f"load_{name}", ["rosrun", "nodelet", "nodelet", "load", ntype, "perception_manager",
