@@ -37,7 +37,8 @@ add_library(bag_perception_core
   src/core/report.cpp
   src/core/input_checks.cpp
   src/core/pcd_guard.cpp
-  src/core/stream.cpp)
+  src/core/stream.cpp
+  src/core/pcl_reference.cpp)
 target_include_directories(bag_perception_core PUBLIC include ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${PNG_INCLUDE_DIRS})
 target_compile_definitions(bag_perception_core PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(bag_perception_core PUBLIC ${PCL_LIBRARIES} nlohmann_json::nlohmann_json ${PNG_LIBRARIES})
@@ -55,7 +56,8 @@ add_library(bag_perception_nodelets
   src/ros/preprocess_nodelet.cpp
   src/ros/grasp_nodelet.cpp
   src/ros/cloud_replay_nodelet.cpp
-  src/ros/stream_tracer_nodelet.cpp)
+  src/ros/stream_tracer_nodelet.cpp
+  src/ros/pcl_reference_nodelet.cpp)
 target_include_directories(bag_perception_nodelets PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(bag_perception_nodelets bag_perception_core ${catkin_LIBRARIES})
 add_dependencies(bag_perception_nodelets ${catkin_EXPORTED_TARGETS})

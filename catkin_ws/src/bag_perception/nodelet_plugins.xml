@@ -11,4 +11,7 @@
   <class name="bag_perception/StreamTracer" type="bag_perception::StreamTracerNodelet" base_class_type="nodelet::Nodelet">
     <description>Per-frame latency and drop statistics of every stage's perception_trace, written as JSON.</description>
   </class>
+  <class name="bag_perception/PclReference" type="bag_perception::PclReferenceNodelet" base_class_type="nodelet::Nodelet">
+    <description>Benchmark anchor: PCL's PassThrough, SACSegmentation, ExtractIndices, VoxelGrid and EuclideanClusterExtraction on each camera cloud.</description>
+  </class>
 </library>

@@ -218,6 +218,9 @@ def run_config(name, args, out_dir, frames, warmup, rss_log=None):
     try:
         if name == "anchor_pcl_ros":
             start_anchor_pcl_ros(ps, report, warmup)
+        elif name == "anchor_pcl_classes":
+            start_common(ps, report, warmup, args.frames_dir)
+            load(ps, "perception_manager", "bag_perception/PclReference", "pcl_reference")
         elif name == "anchor_ours":
             start_common(ps, report, warmup, args.frames_dir)
             load(ps, "perception_manager", "bag_perception/Preprocess", "preprocess", "_keep_nearest_fraction:=1.0")
@@ -386,26 +389,33 @@ def write_bench_report(out_dir, results, core, args):
             for n, v in r["process_cpu_ms_per_frame"].items()), ""]
         lines += ["| stage | answered | dropped | wait p50 | work p50 | latency p50 | p99 | CPU ms | steps p50 (ms) |",
                   "|---|---:|---:|---:|---:|---:|---:|---:|---|"] + stage_rows(r) + [""]
-    a, o = results["anchor_pcl_ros"], results["anchor_ours"]
-    ece, ours = a.get("stages", {}).get("/ece/output", {}), o.get("stages", {}).get("/preprocess", {})
-    ratio = (ece.get("latency_ms_p50") or float("nan")) / (ours.get("latency_ms_p50") or float("nan"))
-    lines += ["## Anchor: pcl_ros nodelet chain vs our Preprocess", "",
+    a, c, o = results["anchor_pcl_ros"], results["anchor_pcl_classes"], results["anchor_ours"]
+    ece = a.get("stages", {}).get("/ece/output", {})
+    cls = c.get("stages", {}).get("/pcl_reference", {})
+    ours = o.get("stages", {}).get("/preprocess", {})
+
+    def row(label, run, s):
+        return (f"| {label} | {fmt(s.get('answered_rate_hz'))} | {s.get('dropped', '–')} of {run.get('settled')} | "
+                f"{fmt(s.get('latency_ms_p50'))} | {fmt(s.get('latency_ms_p99'))} | "
+                f"{fmt(run.get('process_cpu_ms_per_frame', {}).get('manager'))} | "
+                + ", ".join(f"{k} {fmt(v)}" for k, v in s.get("steps_ms_p50", {}).items()) + " |")
+
+    ratio = (cls.get("latency_ms_p50") or float("nan")) / (ours.get("latency_ms_p50") or float("nan"))
+    lines += ["## Anchor: pcl_ros nodelet chain, the same PCL classes in one nodelet, our Preprocess", "",
               "pcl_ros (Debian's 1.7.5 nodelets): PassThrough z (NaN removal) → SACSegmentation plane 10 mm, "
               "200 iterations → ExtractIndices negative → VoxelGrid 5 mm → EuclideanClusterExtraction 20 mm, "
-              "in one manager. Ours: Preprocess with keep_nearest_fraction 1.0 (the same stages; it also "
-              "removes what lies below the table). Debian ships the plugin descriptions but their library "
-              "path (`lib/libpcl_ros_*`) does not resolve (`Could not find library corresponding to plugin "
-              "pcl/VoxelGrid`); the bench gives the manager a catkin prefix linking those names to "
+              "in one manager. `bag_perception/PclReference`: the same PCL classes and parameters in one nodelet "
+              "(fromROSMsg as pcl_ros does). Ours: Preprocess with keep_nearest_fraction 1.0 (the same stages; "
+              "it also removes what lies below the table). Debian ships pcl_ros' plugin descriptions but their "
+              "library path (`lib/libpcl_ros_*`) does not resolve (`Could not find library corresponding to "
+              "plugin pcl/VoxelGrid`); the bench gives that manager a catkin prefix linking those names to "
               "`/usr/lib/x86_64-linux-gnu/`.", "",
-              "| chain | sustained Hz | dropped | p50 ms | p99 ms | manager CPU ms/frame |", "|---|---:|---:|---:|---:|---:|",
-              f"| pcl_ros | {fmt(ece.get('answered_rate_hz'))} | {ece.get('dropped')} of {a['settled']} | "
-              f"{fmt(ece.get('latency_ms_p50'))} | {fmt(ece.get('latency_ms_p99'))} | "
-              f"{fmt(a['process_cpu_ms_per_frame'].get('manager'))} |",
-              f"| ours | {fmt(ours.get('answered_rate_hz'))} | {ours.get('dropped')} of {o['settled']} | "
-              f"{fmt(ours.get('latency_ms_p50'))} | {fmt(ours.get('latency_ms_p99'))} | "
-              f"{fmt(o['process_cpu_ms_per_frame'].get('manager'))} |", "",
-              f"p50 ratio pcl_ros / ours: **{fmt(ratio, 2)}×**. pcl_ros per tapped stage (output time − stamp):", "",
-              "| tap | answered | p50 ms | p99 ms |", "|---|---:|---:|---:|"]
+              "| chain | sustained Hz | dropped | p50 ms | p99 ms | manager CPU ms/frame | steps p50 (ms) |",
+              "|---|---:|---:|---:|---:|---:|---|",
+              row("pcl_ros nodelets (end: /ece/output)", a, ece),
+              row("PCL classes in one nodelet", c, cls), row("ours (Preprocess, keep 1.0)", o, ours), "",
+              f"p50 ratio PCL classes / ours: **{fmt(ratio, 2)}×**. pcl_ros per tapped stage (output time − stamp):",
+              "", "| tap | answered | p50 ms | p99 ms |", "|---|---:|---:|---:|"]
     lines += [f"| `{n}` | {s['answered']} | {fmt(s['latency_ms_p50'])} | {fmt(s['latency_ms_p99'])} |"
               for n, s in sorted(a.get("stages", {}).items())]
     conv = core.get("conversion", {})
@@ -489,13 +499,13 @@ def main():
     if args.only and previous.exists():  # re-run some configurations into the last report
         old = json.loads(previous.read_text())
         results, core = old["results"], old["core_ms"]
-    for name in args.only or ("one_manager", "cross_process", "anchor_pcl_ros", "anchor_ours"):
+    for name in args.only or ("one_manager", "cross_process", "anchor_pcl_ros", "anchor_pcl_classes", "anchor_ours"):
         print(f"=== {name}", flush=True)
         results[name] = run_config(name, args, args.out, frames, args.warmup)
     if args.pipeline_bench:
         core = core_times(args, args.out)
         core["conversion"] = conversion_times(args)
-    if len(results) < 4:
+    if len(results) < 5:
         print(json.dumps(results, indent=1))
         return
     write_bench_report(args.out, results, core, args)

@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include "bag_perception/pcl_reference.h"
 #include "bag_perception/stream.h"
+#include "synthetic_scenes.h"
 
 namespace bp = bag_perception;
 namespace fs = std::filesystem;
+namespace bt = bag_perception::testing;
 
 namespace {
 
@@ -194,4 +197,26 @@ TEST(TracerStatistics, LatencyDropsAndErrorsPerStage) {
   EXPECT_EQ(j["settled"], 39);
   EXPECT_EQ(j["stages"]["/grasp_ne"]["answered"], 35);
   EXPECT_EQ(j["stages"]["/grasp_ne"]["dropped"], 4);
+}
+
+// The benchmark's PCL-class anchor finds what Preprocess finds on a table with two boxes:
+// the larger box as the largest cluster, every point of it above the table.
+TEST(PclReference, LargestClusterIsTheLargerBox) {
+  bt::Scene scene;
+  scene.boxes.push_back(bt::boxOnTable(scene, {0.10f, 0.0f}, {0.16f, 0.12f, 0.06f}, 0.3f));
+  scene.boxes.push_back(bt::boxOnTable(scene, {-0.15f, 0.05f}, {0.06f, 0.06f, 0.04f}, 0.0f));
+  const bp::Cloud::Ptr cloud = bt::render(scene);
+  const bp::PclReferenceResult r = bp::pclReferenceChain(*cloud, bp::PclReferenceConfig());
+  EXPECT_EQ(r.clusters, 2);
+  ASSERT_FALSE(r.largest_cluster->empty());
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+  for (const auto& p : *r.largest_cluster) {
+    EXPECT_LT(p.z, 0.8f - 0.005f);  // above the table (the camera looks down +z)
+    centroid += p.getVector3fMap();
+  }
+  centroid /= static_cast<float>(r.largest_cluster->size());
+  // The table normal is the camera's -z, so the box centres differ in x/y only.
+  EXPECT_LT((centroid - scene.boxes[0].centre).head<2>().norm(), 0.02f);
+  ASSERT_EQ(r.timings.size(), 5u);
+  EXPECT_EQ(r.timings.back().first, "euclidean_clusters");
 }
