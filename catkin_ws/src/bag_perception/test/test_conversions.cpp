@@ -7,6 +7,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <pcl_conversions/pcl_conversions.h>
 #include <sensor_msgs/PointField.h>
 
 #include "bag_perception/ros/conversions.h"
@@ -219,4 +220,72 @@ TEST(BoxesMessage, BadProbabilityInvertedOrOutOfIntBoxesAreRefused) {
   // 2^32 + 10 would be cast to 10, a box inside the image.
   EXPECT_EQ(bp::checkBoxesMessage(boxes(0.9, 4294967306LL, 0, 4294967306LL, 1)),
             "box bound 4294967306 is outside the int range");
+}
+
+// toCloud reads x/y/z from the buffer itself; it must give what pcl::fromROSMsg gives, on
+// a realsense-like layout (x y z rgb, 20-byte points with 4 bytes of padding, fields out of
+// order, rows padded past width * point_step) including NaN points.
+TEST(Conversions, ToCloudMatchesPclFromRosMsg) {
+  sensor_msgs::PointCloud2 msg;
+  msg.header.stamp = ros::Time(12, 345000);
+  msg.header.frame_id = "camera_color_optical_frame";
+  msg.width = 5;
+  msg.height = 3;
+  msg.fields = {field("rgb", 12), field("z", 8), field("x", 0), field("y", 4)};
+  msg.point_step = 20;
+  msg.row_step = 20 * 5 + 8;
+  msg.is_dense = false;
+  msg.data.assign(static_cast<size_t>(msg.row_step) * msg.height, 0xAB);
+  for (uint32_t v = 0; v < msg.height; ++v) {
+    for (uint32_t u = 0; u < msg.width; ++u) {
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      const float xyz[3] = {0.1f * u, -0.2f * v, (u + v) % 4 == 0 ? nan : 0.5f + u + v};
+      std::memcpy(&msg.data[v * msg.row_step + u * msg.point_step], xyz, sizeof(xyz));
+    }
+  }
+  ASSERT_EQ(bp::checkCloudMessage(msg), "");
+  const bp::Cloud::Ptr ours = bp::toCloud(msg);
+  bp::Cloud pcl_cloud;
+  pcl::fromROSMsg(msg, pcl_cloud);
+  ASSERT_EQ(ours->width, pcl_cloud.width);
+  ASSERT_EQ(ours->height, pcl_cloud.height);
+  EXPECT_EQ(ours->is_dense, pcl_cloud.is_dense);
+  EXPECT_EQ(ours->header.stamp, pcl_cloud.header.stamp);
+  EXPECT_EQ(ours->header.frame_id, pcl_cloud.header.frame_id);
+  ASSERT_EQ(ours->size(), pcl_cloud.size());
+  for (size_t i = 0; i < ours->size(); ++i) {
+    // Bitwise: NaN stays NaN, every value identical.
+    EXPECT_EQ(std::memcmp(&(*ours)[i].x, &pcl_cloud[i].x, 3 * sizeof(float)), 0) << i;
+  }
+}
+
+TEST(Conversions, ToCloudRegionIsTheCropOfToCloud) {
+  sensor_msgs::PointCloud2 msg = goodCloud(7, 5);
+  for (size_t i = 0; i < 35; ++i) {
+    const float xyz[3] = {static_cast<float>(i), -static_cast<float>(i), 0.5f * i};
+    std::memcpy(&msg.data[12 * i], xyz, sizeof(xyz));
+  }
+  const bp::Cloud::Ptr full = bp::toCloud(msg);
+  const bp::Cloud::Ptr part = bp::toCloudRegion(msg, bp::PixelBox{2, 1, 5, 3});
+  ASSERT_EQ(part->width, 4u);
+  ASSERT_EQ(part->height, 3u);
+  for (int v = 0; v < 3; ++v) {
+    for (int u = 0; u < 4; ++u) EXPECT_EQ(part->at(u, v).x, full->at(u + 2, v + 1).x) << u << "," << v;
+  }
+  EXPECT_THROW(bp::toCloudRegion(msg, bp::PixelBox{0, 0, 7, 4}), std::invalid_argument);
+  EXPECT_THROW(bp::toCloudRegion(msg, bp::PixelBox{-1, 0, 3, 3}), std::invalid_argument);
+}
+
+TEST(Conversions, ToCloudReusesAnUnsharedBuffer) {
+  const sensor_msgs::PointCloud2 msg = goodCloud(6, 4);
+  bp::Cloud::Ptr buffer;
+  const bp::Cloud* first = bp::toCloud(msg, &buffer).get();
+  EXPECT_EQ(buffer.get(), first);
+  EXPECT_EQ(bp::toCloud(msg, &buffer).get(), first);  // nobody else holds it: refilled
+  const bp::Cloud::Ptr held = buffer;                 // a consumer keeps the last cloud ...
+  const bp::Cloud::Ptr next = bp::toCloud(msg, &buffer);
+  EXPECT_NE(next.get(), first);  // ... so the next frame gets a new one
+  EXPECT_EQ(held->at(5, 3).z, 3.0f);
+  EXPECT_EQ(next->size(), 24u);
+  EXPECT_EQ(next->at(5, 3).z, 3.0f);
 }
