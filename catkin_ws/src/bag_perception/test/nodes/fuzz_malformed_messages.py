@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest node: >= 10,000 malformed messages to every input of the Preprocess and Grasp
+"""rostest node: >= 10,000 malformed messages to each input of the Preprocess and Grasp
 nodelets in one manager. Each is a message that would work, with one defect (a header
 field, a field table entry, the data length, a plane, a box), so "nothing published" is
 meaningful. Before and after: a good message gives output, and the manager's pid is
@@ -276,11 +276,10 @@ class FuzzNodelets(unittest.TestCase):
         return 5
 
     def _fuzz_preprocess_and_z_error(self, rounds):
-        """Per round: 2 bad camera clouds, a bad bag cloud with a good table, a good bag cloud
-        with a bad table, a bad exclude point."""
+        """Per round: a bad camera cloud, a bad bag cloud with a good table, a good bag cloud
+        with a bad table, a bad exclude point. Returns the malformed messages per topic."""
         for _ in range(rounds):
-            for _ in range(2):
-                self.pubs["/camera/depth/color/points"].publish(self._mutated(self._good_scene()))
+            self.pubs["/camera/depth/color/points"].publish(self._mutated(self._good_scene()))
             bag = copy_cloud(self.bag_cloud)
             bag.header.stamp = self._next_stamp()
             table = PlaneCoefficients(header=bag.header, coefficients=self.table.coefficients, inliers=self.table.inliers)
@@ -291,7 +290,8 @@ class FuzzNodelets(unittest.TestCase):
             self.pubs["/preprocess/bag_cloud"].publish(bag)
             self.pubs["/preprocess/exclude"].publish(bad_exclude(self.rng, self._next_stamp()))
             time.sleep(0.004)  # keep the subscriber queues (depth 1-2) mostly drained
-        return 5 * rounds
+        return {t: rounds for t in ("/camera/depth/color/points", "/preprocess/bag_cloud", "/preprocess/table",
+                                    "/preprocess/exclude")}
 
     def _fuzz_yolo_box(self, rounds):
         """Bad organized clouds with good boxes, then good clouds with bad boxes. In two phases,
@@ -310,7 +310,7 @@ class FuzzNodelets(unittest.TestCase):
             self.pubs["/yolo/points"].publish(organized)
             self.pubs["/yolo/boxes"].publish(bad_boxes(self.rng, organized.header))
             time.sleep(0.002)
-        return 2 * rounds + 3
+        return {"/yolo/points": rounds + 3, "/yolo/boxes": rounds}
 
     def test_malformed_messages_publish_nothing_and_manager_survives(self):
         self.scene = table_scene(self.rng)
@@ -326,10 +326,13 @@ class FuzzNodelets(unittest.TestCase):
         before = self._counts()
 
         t0 = time.time()
-        sent = self._send_named_giants() + self._fuzz_preprocess_and_z_error(1430) + self._fuzz_yolo_box(1430)
+        giants = self._send_named_giants()
+        per_topic = dict(self._fuzz_preprocess_and_z_error(10000), **self._fuzz_yolo_box(10000))
         time.sleep(2.0)
-        rospy.loginfo("fuzz: %d malformed messages in %.1f s", sent, time.time() - t0)
-        self.assertGreaterEqual(sent, 10000)
+        rospy.loginfo("fuzz: %d named giants and %s malformed messages per input topic in %.1f s", giants,
+                      per_topic, time.time() - t0)
+        for topic, count in per_topic.items():
+            self.assertGreaterEqual(count, 10000, topic)
         self.assertEqual(self._published_since(before), {}, "something was published for a malformed message")
 
         self.assertEqual(self._manager_pid(), pid, "the manager was restarted")
