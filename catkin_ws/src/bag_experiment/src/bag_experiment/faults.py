@@ -7,7 +7,7 @@ from collections import Counter
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from .report import FIELDS
+from .report import FIELDS, write_trials
 from .session import STRATEGY_NODES, preprocess_node
 
 # Session entries (session.py names) a fault run kills, and the cause a trial gets when
@@ -112,11 +112,7 @@ def unexplained(windows, rows):
 
 
 def write_rows(path, rows):
-    with open(path, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=FAULT_FIELDS)
-        writer.writeheader()
-        for row in rows:
-            writer.writerow({k: row.get(k, "") for k in FAULT_FIELDS})
+    write_trials(path, rows, FAULT_FIELDS)
 
 
 def read_rows(path):

@@ -22,12 +22,13 @@ def oracle_cause(result):
     return result.oracle_cause or result.cause
 
 
-def write_trials(path, rows):
+def write_trials(path, rows, fields=FIELDS):
+    """One CSV row per trial with the given columns (missing values empty)."""
     with open(path, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=FIELDS)
+        writer = csv.DictWriter(f, fieldnames=fields)
         writer.writeheader()
         for row in rows:
-            writer.writerow({k: row.get(k, "") for k in FIELDS})
+            writer.writerow({k: row.get(k, "") for k in fields})
 
 
 def read_trials(path):
