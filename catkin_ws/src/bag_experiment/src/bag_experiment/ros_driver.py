@@ -6,6 +6,7 @@ import json
 import subprocess
 import threading
 import time
+from types import SimpleNamespace
 
 import rospy
 import tf2_ros
@@ -17,6 +18,7 @@ from std_msgs.msg import Empty, String
 
 from bag_sim import ros_io
 from bag_sim.camera import d435, render
+from bag_sim.judge import feedback_outcome
 from bag_sim.scene import build_scene
 
 from .grid import multibag_spec, scene_spec
@@ -58,8 +60,6 @@ def independent_outcome(verdicts, result):
     feedback followed the primary model; under the lip model the pick ends at the first
     attempt that is not a seal-stage failure. Without a verdict (the pick failed before the
     seal, e.g. unplannable) both models share the controller's outcome."""
-    from types import SimpleNamespace
-    from bag_sim.judge import feedback_outcome
     lips = [SimpleNamespace(**v["lip"]) for v in verdicts]
     if not lips:
         return bool(result.success), result.cause
@@ -234,7 +234,7 @@ class TrialDriver:
             else:
                 result = self.pick(grasp=pose, fallbacks=[]).result
             p, q = pose.pose.position, pose.pose.orientation
-            verdicts = self.verdict_log.wait(max(int(result.attempts), 0)) if result.attempts else []
+            verdicts = self.verdict_log.wait(int(result.attempts)) if result.attempts > 0 else []
             lip_success, lip_cause = independent_outcome(verdicts, result)
             row.update(lip_success=lip_success, lip_cause="" if lip_success else lip_cause)
             row.update(success=result.success, cause=result.cause, detail=result.detail,

@@ -84,10 +84,12 @@ def _smooth_noise(rng, X, Y, n_waves, wavelength, amp):
 def _flange_deformation(rng, X, Y, Lx, Ly, x_port, in_flange, flange, droop):
     """Out-of-plane shape of the welded seam strip (m, bag-local z): it droops by `sag`
     towards its free outer edge (quadratic, like a cantilevered strip), waves along its
-    length and wrinkles near the weld; zero where it meets the ice body, so the surface
-    stays continuous. The port end is held flat by the stiff port tubes welded into it."""
+    length and wrinkles near the weld. The across-strip coordinate s runs from 0 at the
+    strip's widest inner edge to 1 at the outer border, so where a narrower side strip
+    meets the ice body it is already displaced (up to ~3 mm, median under 1 mm): a kink
+    at the weld line, not a zero. The port end is held flat by the stiff port tubes."""
     width = np.maximum(np.minimum.reduce([X + Lx / 2, Lx / 2 - X, Y + Ly / 2, Ly / 2 - Y]), 0.0)
-    # s: 0 at the body outline, 1 at the outer border, measured across the strip
+    # s: 1 at the outer border, 0 at the widest strip's inner edge
     edge_dist = np.where(in_flange, width, np.inf)
     reach = np.max(np.where(in_flange, width, 0.0))
     s = np.where(in_flange, 1.0 - np.clip(edge_dist / max(reach, 1e-6), 0, 1), 0.0)
