@@ -9,12 +9,13 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp nodelet pluginlib sensor_msgs geometry_msgs std_msgs message_filters
+  roscpp roslib nodelet pluginlib sensor_msgs geometry_msgs std_msgs message_filters
   pcl_conversions tf2 tf2_ros tf2_geometry_msgs bag_msgs rosbag_storage)
 find_package(PCL REQUIRED COMPONENTS common io search kdtree features filters sample_consensus segmentation)
 find_package(Eigen3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -34,6 +35,8 @@ add_library(bag_perception_core
   src/core/grasp.cpp
   src/core/orientation.cpp
   src/core/parameters.cpp
+  src/core/pipeline.cpp
+  src/core/presets.cpp
   src/core/report.cpp
   src/core/input_checks.cpp
   src/core/pcd_guard.cpp
@@ -41,7 +44,9 @@ add_library(bag_perception_core
   src/core/pcl_reference.cpp)
 target_include_directories(bag_perception_core PUBLIC include ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${PNG_INCLUDE_DIRS})
 target_compile_definitions(bag_perception_core PUBLIC ${PCL_DEFINITIONS})
-target_link_libraries(bag_perception_core PUBLIC ${PCL_LIBRARIES} nlohmann_json::nlohmann_json ${PNG_LIBRARIES})
+target_link_libraries(bag_perception_core PUBLIC ${PCL_LIBRARIES} nlohmann_json::nlohmann_json ${PNG_LIBRARIES} yaml-cpp)
+# The per-method presets (config/<name>.yaml) that grasp_cli and the tests find by name.
+target_compile_definitions(bag_perception_core PRIVATE BAG_PERCEPTION_PRESET_DIR="${PROJECT_SOURCE_DIR}/config")
 
 add_executable(grasp_cli src/tools/grasp_cli.cpp)
 target_link_libraries(grasp_cli bag_perception_core)
@@ -72,6 +77,7 @@ install(TARGETS bag_perception_core bag_perception_nodelets grasp_cli pipeline_b
 catkin_install_python(PROGRAMS scripts/static_tf_publisher
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

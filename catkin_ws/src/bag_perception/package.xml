@@ -8,7 +8,9 @@
   <maintainer email="dev@bagpick.invalid">bagpick developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>yaml-cpp</depend>
   <depend>roscpp</depend>
+  <depend>roslib</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>sensor_msgs</depend>

@@ -17,6 +17,9 @@ struct PipelineConfig {
   FusionConfig fusion;  // before preprocessing; the Preprocess nodelet and grasp_cli
 };
 
+// Fusion, preprocessing and grasp settings in turn: "" or the first problem found.
+std::string validate(const PipelineConfig& config);
+
 struct ParameterInfo {
   std::string name;
   bool is_integer;

@@ -121,6 +121,13 @@ const std::vector<ParameterInfo>& graspParameters() {
   return params;
 }
 
+std::string validate(const PipelineConfig& config) {
+  std::string problem = validate(config.fusion);
+  if (problem.empty()) problem = validate(config.preprocess);
+  if (problem.empty()) problem = validate(config.grasp);
+  return problem;
+}
+
 bool getParameter(const PipelineConfig& config, const std::string& name, double* value) {
   const auto it = accessors().find(name);
   if (it == accessors().end()) return false;

@@ -1,7 +1,8 @@
-// bag_perception/Grasp: one of the paper's strategies on the preprocessed bag cloud
-// (normal_error, z_error, ascc) or on the organized cloud and a detector box
-// (yolo_box), or seal_aware (bag cloud, optionally with the detector's box);
-// publishes ranked candidates and the best tool pose in target_frame.
+// bag_perception/Grasp: the grasp half of the PerceptionPipeline (~preset, ~strategy and
+// parameters): one of the paper's strategies on the preprocessed bag cloud (normal_error,
+// z_error, ascc) or on the organized cloud and a detector box (yolo_box), or seal_aware
+// (bag cloud, optionally with the detector's box); publishes ranked candidates and the
+// best tool pose in target_frame.
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -22,8 +23,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
-#include "bag_perception/box_grasp.h"
-#include "bag_perception/grasp.h"
+#include "bag_perception/pipeline.h"
 #include "bag_perception/ros/conversions.h"
 #include "bag_perception/ros/ros_parameters.h"
 #include "bag_perception/ros/trace.h"
@@ -41,31 +41,33 @@ class GraspNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    const std::string problem = readConfig(pnh);
+    PipelineConfig config;
+    const std::string problem = readConfig(pnh, &config);
     if (!problem.empty()) {
       NODELET_FATAL_STREAM("refusing to start: " << problem);
       throw std::invalid_argument(problem);
     }
+    pipeline_ = std::make_unique<PerceptionPipeline>(config);
+    const Strategy strategy = pipeline_->strategy();
     log_ = std::make_unique<CauseThrottledLog>(getName(), 2.0);
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     candidates_pub_ = pnh.advertise<bag_msgs::GraspCandidates>("candidates", 1);
     pose_pub_ = pnh.advertise<geometry_msgs::PoseStamped>("grasp_pose", 1);
     trace_pub_ = nh.advertise<bag_msgs::StageTrace>("perception_trace", 100);
-    if (config_.grasp.strategy == Strategy::kSealAware) {
+    if (strategy == Strategy::kSealAware) {
       seal_pub_ = pnh.advertise<bag_msgs::SealAwareCandidates>("seal_terms", 1);
     }
 
-    cloud_sub_.subscribe(nh, config_.grasp.strategy == Strategy::kYoloBox ? "camera/depth/color/points"
-                                                                          : "preprocess/bag_cloud", 2);
-    if (config_.grasp.strategy == Strategy::kYoloBox) {
+    cloud_sub_.subscribe(nh, pipeline_->readsBagCloud() ? "preprocess/bag_cloud" : "camera/depth/color/points", 2);
+    if (!pipeline_->readsBagCloud()) {
       boxes_sub_.subscribe(nh, "bag_detector/bounding_boxes", 2);
       box_sync_ = std::make_unique<CloudBoxSync>(
           message_filters::sync_policies::ApproximateTime<Cloud2, Boxes>(sync_queue_size_), cloud_sub_, boxes_sub_);
       box_sync_->registerCallback(&GraspNodelet::onCloudAndBoxes, this);
       NODELET_INFO_STREAM("yolo_box on " << cloud_sub_.getTopic() << " + " << boxes_sub_.getTopic());
     } else {
-      if (config_.grasp.strategy == Strategy::kSealAware && use_detector_) {
+      if (pipeline_->takesBoxPrior() && use_detector_) {
         // The box comes with the organized cloud it was seen in; the bag cloud of the same
         // stamp (Preprocess copies the input header) picks it up from this cache.
         organized_sub_.subscribe(nh, "camera/depth/color/points", 2);
@@ -79,27 +81,30 @@ class GraspNodelet : public nodelet::Nodelet {
       plane_sync_ = std::make_unique<CloudPlaneSync>(
           message_filters::sync_policies::ExactTime<Cloud2, Plane>(sync_queue_size_), cloud_sub_, table_sub_);
       plane_sync_->registerCallback(&GraspNodelet::onBagCloud, this);
-      NODELET_INFO_STREAM(toString(config_.grasp.strategy) << " on " << cloud_sub_.getTopic() << " + "
+      NODELET_INFO_STREAM(toString(strategy) << " on " << cloud_sub_.getTopic() << " + "
                                                            << table_sub_.getTopic());
     }
   }
 
-  std::string readConfig(const ros::NodeHandle& pnh) {
-    const std::string strategy = readString(pnh, "strategy", "normal_error");
-    if (!parseStrategy(strategy, &config_.grasp.strategy)) {
+  // ~preset first (readParameters), then ~strategy and the other parameters over it.
+  std::string readConfig(const ros::NodeHandle& pnh, PipelineConfig* config) {
+    std::string problem = readParameters(pnh, graspParameters(), config);
+    if (!problem.empty()) return problem;
+    std::string strategy;
+    if (pnh.getParam("strategy", strategy) && !parseStrategy(strategy, &config->grasp.strategy)) {
       return "parameter " + pnh.resolveName("strategy") +
              " must be normal_error | z_error | ascc | yolo_box | seal_aware, got '" +
              strategy + "'";
     }
     target_frame_ = readString(pnh, "target_frame", "base_link");
     if (target_frame_.empty()) return "parameter " + pnh.resolveName("target_frame") + " must not be empty";
-    std::string problem = readPositive(pnh, "tf_timeout", &tf_timeout_);
+    problem = readPositive(pnh, "tf_timeout", &tf_timeout_);
     if (problem.empty()) problem = readPositive(pnh, "min_box_probability", &min_box_probability_);
     if (!problem.empty()) return problem;
     pnh.param("sync_queue_size", sync_queue_size_, sync_queue_size_);
     if (sync_queue_size_ < 1) return "parameter " + pnh.resolveName("sync_queue_size") + " must be >= 1";
     pnh.param("use_detector", use_detector_, use_detector_);
-    return readParameters(pnh, graspParameters(), &config_);
+    return "";
   }
 
   void onBagCloud(const Cloud2::ConstPtr& cloud_msg, const Plane::ConstPtr& table_msg) {
@@ -111,7 +116,7 @@ class GraspNodelet : public nodelet::Nodelet {
     try {
       const BoxPrior* prior = nullptr;
       BoxPrior found;
-      if (config_.grasp.strategy == Strategy::kSealAware && use_detector_) {
+      if (pipeline_->takesBoxPrior() && use_detector_) {
         std::lock_guard<std::mutex> lock(prior_mutex_);
         for (const auto& entry : priors_) {
           if (entry.first == cloud_msg->header.stamp) {
@@ -125,10 +130,10 @@ class GraspNodelet : public nodelet::Nodelet {
       }
       const Cloud::Ptr cloud = toCloud(*cloud_msg);
       trace.step("to_cloud");
-      const GraspResult result = computeCloudGrasps(cloud, fromMsg(*table_msg), config_.grasp, prior);
+      const GraspResult result = pipeline_->graspBag(cloud, fromMsg(*table_msg), prior);
       trace.step("grasp");
       const bool sent = publish(result.candidates, cloud_msg->header);
-      if (sent && config_.grasp.strategy == Strategy::kSealAware) publishTerms(result.seal_terms, cloud_msg->header);
+      if (sent && pipeline_->strategy() == Strategy::kSealAware) publishTerms(result.seal_terms, cloud_msg->header);
       trace.step("tf_publish");
       trace.finish(cloud_msg->header, sent ? "pose" : "missing_tf");
     } catch (const PerceptionError& e) {
@@ -169,12 +174,11 @@ class GraspNodelet : public nodelet::Nodelet {
       // not the whole frame; outside the image the full cloud gives the core's error.
       const PixelBox box = toPixelBox(detectionBox(*best));
       const auto region = cloud_msg->height > 1 ? boxGraspRegion(box, cloud_msg->width, cloud_msg->height,
-                                                                  config_.grasp.box)
+                                                                  pipeline_->config().grasp.box)
                                                 : std::nullopt;
       const Cloud::Ptr cloud = region ? toCloudRegion(*cloud_msg, *region) : toCloud(*cloud_msg);
       trace.step("to_cloud");
-      const BoxGraspResult result =
-          boxCentreGrasp(*cloud, region ? relativeTo(box, *region) : box, config_.grasp.box);
+      const BoxGraspResult result = pipeline_->graspBox(*cloud, region ? relativeTo(box, *region) : box);
       trace.step("grasp");
       const bool sent = publish({result.candidate}, cloud_msg->header);
       trace.step("tf_publish");
@@ -244,12 +248,12 @@ class GraspNodelet : public nodelet::Nodelet {
     }
     std_msgs::Header header = cloud_header;
     header.frame_id = target_frame_;
-    candidates_pub_.publish(toMsg(candidates, config_.grasp.strategy, target_from_cloud, header));
+    candidates_pub_.publish(toMsg(candidates, pipeline_->strategy(), target_from_cloud, header));
     pose_pub_.publish(approachPose(candidates.front(), target_from_cloud, header));
     return true;
   }
 
-  PipelineConfig config_;
+  std::unique_ptr<PerceptionPipeline> pipeline_;
   std::string target_frame_ = "base_link";
   double tf_timeout_ = 0.1;
   double min_box_probability_ = 0.25;

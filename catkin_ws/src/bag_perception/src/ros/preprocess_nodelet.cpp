@@ -1,5 +1,6 @@
 // bag_perception/Preprocess: organized camera cloud in, largest above-table cluster and
-// the table plane out. Logic lives in the core; this converts and publishes.
+// the table plane out: the fusion and preprocessing half of the PerceptionPipeline
+// (~preset and parameters). Logic lives in the core; this converts and publishes.
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -16,8 +17,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
-#include "bag_perception/fusion.h"
-#include "bag_perception/preprocess.h"
+#include "bag_perception/pipeline.h"
 #include "bag_perception/ros/conversions.h"
 #include "bag_perception/ros/ros_parameters.h"
 #include "bag_perception/ros/trace.h"
@@ -29,17 +29,20 @@ class PreprocessNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    std::string problem = readParameters(pnh, preprocessParameters(), &config_);
-    const std::string method = readString(pnh, "fusion_method", "median");
-    if (problem.empty() && !parseFusionMethod(method, &config_.fusion.method)) {
+    PipelineConfig config;
+    std::string problem = readParameters(pnh, preprocessParameters(), &config);
+    std::string method;
+    if (problem.empty() && pnh.getParam("fusion_method", method) && !parseFusionMethod(method, &config.fusion.method)) {
       problem = "parameter " + pnh.resolveName("fusion_method") + " must be median | mean, got '" + method + "'";
     }
     if (!problem.empty()) {
       NODELET_FATAL_STREAM("refusing to start: " << problem);
       throw std::invalid_argument(problem);
     }
+    pipeline_ = std::make_unique<PerceptionPipeline>(config);
+    const FusionConfig& fusion = pipeline_->config().fusion;
     log_ = std::make_unique<CauseThrottledLog>(getName(), 2.0);
-    fusion_ = std::make_unique<TemporalFusion>(config_.fusion);
+    fusion_ = std::make_unique<TemporalFusion>(fusion);
     bag_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("bag_cloud", 1);
     table_pub_ = pnh.advertise<bag_msgs::PlaneCoefficients>("table", 1);
     trace_pub_ = nh.advertise<bag_msgs::StageTrace>("perception_trace", 100);
@@ -95,13 +98,12 @@ class PreprocessNodelet : public nodelet::Nodelet {
     }
     try {
       // Fusion keeps past clouds in its window, so only without it is the buffer reused.
-      Cloud::Ptr cloud = config_.fusion.frames > 1 ? toCloud(*msg) : toCloud(*msg, &input_buffer_);
+      const bool fusing = pipeline_->config().fusion.frames > 1;
+      Cloud::Ptr cloud = fusing ? toCloud(*msg) : toCloud(*msg, &input_buffer_);
       trace.step("to_cloud");
       // Depth fusion over the last fusion_frames organized clouds (1 = off).
-      if (config_.fusion.frames > 1 && cloud->isOrganized()) cloud = fusion_->push(cloud);
-      PreprocessConfig config = config_.preprocess;
-      config.exclude_points = excludedIn(msg->header.frame_id);
-      const PreprocessResult result = preprocess(*cloud, config);
+      if (fusing && cloud->isOrganized()) cloud = fusion_->push(cloud);
+      const PreprocessResult result = pipeline_->preprocess(*cloud, excludedIn(msg->header.frame_id));
       trace.step("preprocess");
       sensor_msgs::PointCloud2Ptr out(new sensor_msgs::PointCloud2);
       pcl::toROSMsg(*result.bag_cloud, *out);
@@ -117,7 +119,7 @@ class PreprocessNodelet : public nodelet::Nodelet {
     }
   }
 
-  PipelineConfig config_;
+  std::unique_ptr<PerceptionPipeline> pipeline_;
   std::unique_ptr<CauseThrottledLog> log_;
   std::unique_ptr<TemporalFusion> fusion_;
   Cloud::Ptr input_buffer_;  // the last frame's cloud, refilled by the next

@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#include <ros/package.h>
+
+#include "bag_perception/presets.h"
+
 namespace bag_perception {
 
 namespace {
@@ -22,8 +26,15 @@ bool readNumber(const ros::NodeHandle& nh, const std::string& name, double* valu
 
 }  // namespace
 
+std::string presetDirectory() { return ros::package::getPath("bag_perception") + "/config"; }
+
 std::string readParameters(const ros::NodeHandle& nh, const std::vector<ParameterInfo>& list,
                            PipelineConfig* config) {
+  std::string preset;
+  if (nh.getParam("preset", preset)) {
+    const std::string problem = applyPresetFile(resolvePreset(preset, presetDirectory()), config);
+    if (!problem.empty()) return "parameter " + nh.resolveName("preset") + ": " + problem;
+  }
   for (const auto& info : list) {
     double value = 0.0;
     std::string error;
@@ -32,9 +43,7 @@ std::string readParameters(const ros::NodeHandle& nh, const std::vector<Paramete
     error = setParameter(config, info.name, value);
     if (!error.empty()) return "parameter " + nh.resolveName(info.name) + ": " + error;
   }
-  std::string invalid = validate(config->fusion);
-  if (invalid.empty()) invalid = validate(config->preprocess);
-  if (invalid.empty()) invalid = validate(config->grasp);
+  const std::string invalid = validate(*config);
   return invalid.empty() ? "" : "parameter " + invalid;
 }
 

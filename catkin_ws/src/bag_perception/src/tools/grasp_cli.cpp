@@ -1,7 +1,8 @@
-// grasp_cli: the bag_perception core on a PCD file, no ROS master. Prints one JSON object.
-//   grasp_cli --strategy normal_error|z_error|ascc|yolo_box|seal_aware [--box x1,y1,x2,y2]
-//             [--set name=value ...] [--candidates] [--save-bag BAG.pcd]
+// grasp_cli: the bag_perception pipeline on a PCD file, no ROS master. Prints one JSON object.
+//   grasp_cli [--preset NAME|FILE.yaml] [--strategy normal_error|z_error|ascc|yolo_box|seal_aware]
+//             [--box x1,y1,x2,y2] [--set name=value ...] [--candidates] [--save-bag BAG.pcd]
 //             [--fusion-method median|mean] CLOUD.pcd [MORE.pcd ...]
+// The preset (config/NAME.yaml) is applied first, then --strategy, --fusion-method and --set.
 // Several clouds (frames of one static view) are fused per pixel before preprocessing.
 #include <cstdio>
 #include <iostream>
@@ -13,12 +14,9 @@
 
 #include <pcl/io/pcd_io.h>
 
-#include "bag_perception/box_grasp.h"
-#include "bag_perception/fusion.h"
-#include "bag_perception/grasp.h"
-#include "bag_perception/parameters.h"
 #include "bag_perception/pcd_guard.h"
-#include "bag_perception/preprocess.h"
+#include "bag_perception/pipeline.h"
+#include "bag_perception/presets.h"
 #include "bag_perception/report.h"
 #include "bag_perception/stage_timer.h"
 
@@ -29,8 +27,9 @@ namespace {
 struct Options {
   std::string pcd_path;
   std::vector<std::string> more_paths;  // further frames for depth fusion
-  std::string fusion_method = "median";
-  std::string strategy = "normal_error";
+  std::string preset;
+  std::string fusion_method;  // empty: the preset's (default median)
+  std::string strategy;       // empty: the preset's (default normal_error)
   bool has_box = false;
   bp::PixelBox box;
   bool all_candidates = false;
@@ -40,10 +39,13 @@ struct Options {
 
 int usage(const std::string& problem) {
   std::cerr << "grasp_cli: " << problem << "\n"
-            << "usage: grasp_cli --strategy normal_error|z_error|ascc|yolo_box|seal_aware "
+            << "usage: grasp_cli [--preset NAME|FILE.yaml] "
+               "[--strategy normal_error|z_error|ascc|yolo_box|seal_aware] "
                "[--box x1,y1,x2,y2] [--set name=value ...] [--candidates] [--save-bag BAG.pcd] "
                "[--fusion-method median|mean] CLOUD.pcd [MORE.pcd ...]\n"
-            << "parameters for --set:";
+            << "presets in " << bp::defaultPresetDirectory() << ":";
+  for (const auto& name : bp::listPresets(bp::defaultPresetDirectory())) std::cerr << " " << name;
+  std::cerr << "\nparameters for --set:";
   for (const auto* list : {&bp::preprocessParameters(), &bp::graspParameters()}) {
     for (const auto& p : *list) std::cerr << "\n  " << p.name << ": " << p.description;
   }
@@ -64,6 +66,8 @@ bool parseArgs(int argc, char** argv, Options* opt, std::string* problem) {
     const bool has_value = i + 1 < argc;
     if (arg == "--strategy" && has_value) {
       opt->strategy = argv[++i];
+    } else if (arg == "--preset" && has_value) {
+      opt->preset = argv[++i];
     } else if (arg == "--box" && has_value) {
       opt->has_box = parseBox(argv[++i], &opt->box);
       if (!opt->has_box) return *problem = "--box wants x1,y1,x2,y2 (integers)", false;
@@ -110,66 +114,45 @@ bp::Cloud::Ptr loadCloud(const std::string& path) {
   return cloud;
 }
 
-nlohmann::json run(const Options& opt, const bp::PipelineConfig& config) {
-  const bp::Strategy strategy = config.grasp.strategy;
-  bp::Cloud::Ptr cloud = loadCloud(opt.pcd_path);
+// seal_aware's extras: every candidate's terms and what it worked on.
+void addSealInfo(const bp::GraspResult& grasp, const std::string& save_bag_path, nlohmann::json* out) {
+  (*out)["seal_aware"] = nlohmann::json::array();
+  for (const auto& t : grasp.seal_terms) (*out)["seal_aware"].push_back(bp::toJson(t));
+  (*out)["grasp_terms"] = bp::toJson(grasp.seal_terms.front());
+  const Eigen::Vector3f& com = grasp.seal_centre_of_mass;
+  if (!save_bag_path.empty()) pcl::io::savePCDFileBinary(save_bag_path + ".seal_body.pcd", *grasp.seal_body_cloud);
+  (*out)["seal_info"] = {{"support_removed", grasp.seal_support_removed},
+                         {"body_points", grasp.seal_body_cloud->size()},
+                         {"evaluated", grasp.seal_evaluated},
+                         {"centre_of_mass", {com.x(), com.y(), com.z()}}};
+}
+
+nlohmann::json run(const Options& opt, const bp::PerceptionPipeline& pipeline) {
+  std::vector<bp::Cloud::ConstPtr> frames{loadCloud(opt.pcd_path)};
+  for (const auto& path : opt.more_paths) frames.push_back(loadCloud(path));
   nlohmann::json out;
-  out["cloud"] = {{"path", opt.pcd_path}, {"width", cloud->width}, {"height", cloud->height}};
-  if (!opt.more_paths.empty()) {
-    std::vector<bp::Cloud::ConstPtr> frames{cloud};
-    for (const auto& path : opt.more_paths) frames.push_back(loadCloud(path));
-    bp::FusionConfig fusion = config.fusion;
-    fusion.frames = static_cast<int>(frames.size());
-    if (fusion.min_valid > fusion.frames) fusion.min_valid = fusion.frames;
-    cloud = bp::fuseFrames(frames, fusion);
-    out["fused_frames"] = frames.size();
-  }
-  out["strategy"] = bp::toString(strategy);
-  std::vector<bp::GraspCandidate> candidates;
-  bp::StageTimings timings;
-  if (strategy == bp::Strategy::kYoloBox) {
-    bp::StageTimer timer(&timings);
-    const bp::BoxGraspResult r = bp::boxCentreGrasp(*cloud, opt.box, config.grasp.box);
-    timer.mark("box_centre");
-    candidates.push_back(r.candidate);
-    out["pixel"] = {r.pixel_u, r.pixel_v};
+  out["cloud"] = {{"path", opt.pcd_path}, {"width", frames.front()->width}, {"height", frames.front()->height}};
+  if (frames.size() > 1) out["fused_frames"] = frames.size();
+  out["strategy"] = bp::toString(pipeline.strategy());
+  const bp::FrameResult r = pipeline.run(frames, opt.has_box ? std::optional<bp::PixelBox>(opt.box) : std::nullopt);
+  if (r.box_grasp) {
+    out["pixel"] = {r.box_grasp->pixel_u, r.box_grasp->pixel_v};
     out["table"] = nullptr;
   } else {
-    const bp::PreprocessResult pre = bp::preprocess(*cloud, config.preprocess);
-    // seal_aware takes the detector box when one is given (--box).
-    bp::BoxPrior prior;
-    const bool use_box = strategy == bp::Strategy::kSealAware && opt.has_box;
-    if (use_box) prior = bp::makeBoxPrior(*cloud, opt.box);
-    const bp::GraspResult grasp =
-        bp::computeCloudGrasps(pre.bag_cloud, pre.table, config.grasp, use_box ? &prior : nullptr);
-    candidates = grasp.candidates;
-    if (strategy == bp::Strategy::kSealAware) {
-      out["seal_aware"] = nlohmann::json::array();
-      for (const auto& t : grasp.seal_terms) out["seal_aware"].push_back(bp::toJson(t));
-      out["grasp_terms"] = bp::toJson(grasp.seal_terms.front());
-      const Eigen::Vector3f& com = grasp.seal_centre_of_mass;
-      if (!opt.save_bag_path.empty()) {
-        pcl::io::savePCDFileBinary(opt.save_bag_path + ".seal_body.pcd", *grasp.seal_body_cloud);
-      }
-      out["seal_info"] = {{"support_removed", grasp.seal_support_removed},
-                          {"body_points", grasp.seal_body_cloud->size()},
-                          {"evaluated", grasp.seal_evaluated},
-                          {"centre_of_mass", {com.x(), com.y(), com.z()}}};
-    }
-    timings = pre.timings;
-    timings.insert(timings.end(), grasp.timings.begin(), grasp.timings.end());
+    const bp::PreprocessResult& pre = *r.preprocess;
+    if (pipeline.strategy() == bp::Strategy::kSealAware) addSealInfo(r.grasp, opt.save_bag_path, &out);
     out["table"] = bp::toJson(pre.table);
     if (!opt.save_bag_path.empty()) pcl::io::savePCDFileBinary(opt.save_bag_path, *pre.bag_cloud);
     out["counts"] = {{"valid", pre.valid_points}, {"above_table", pre.above_table_points},
                      {"voxels", pre.voxel_points}, {"kept", pre.kept_points},
                      {"clusters", pre.clusters}, {"bag", pre.bag_cloud->size()}};
   }
-  out["grasp"] = bp::toJson(candidates.front());
+  out["grasp"] = bp::toJson(r.grasp.candidates.front());
   if (opt.all_candidates) {
     out["candidates"] = nlohmann::json::array();
-    for (const auto& c : candidates) out["candidates"].push_back(bp::toJson(c));
+    for (const auto& c : r.grasp.candidates) out["candidates"].push_back(bp::toJson(c));
   }
-  out["timings_ms"] = bp::toJson(timings);
+  out["timings_ms"] = bp::toJson(r.timings);
   return out;
 }
 
@@ -182,29 +165,39 @@ int printError(const std::string& cause, const std::string& message) {
   return 1;
 }
 
+
+// The preset, then the command line's choices on top; "" or why not.
+std::string buildConfig(const Options& opt, bp::PipelineConfig* config) {
+  if (!opt.preset.empty()) {
+    const std::string problem =
+        bp::applyPresetFile(bp::resolvePreset(opt.preset, bp::defaultPresetDirectory()), config);
+    if (!problem.empty()) return problem;
+  }
+  if (!opt.strategy.empty() && !bp::parseStrategy(opt.strategy, &config->grasp.strategy)) {
+    return "unknown strategy '" + opt.strategy + "'";
+  }
+  if (!opt.fusion_method.empty() && !bp::parseFusionMethod(opt.fusion_method, &config->fusion.method)) {
+    return "--fusion-method wants median | mean";
+  }
+  for (const auto& kv : opt.overrides) {
+    const std::string err = bp::setParameter(config, kv.first, kv.second);
+    if (!err.empty()) return err;
+  }
+  if (config->grasp.strategy == bp::Strategy::kYoloBox && !opt.has_box) return "yolo_box needs --box";
+  return bp::validate(*config);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   Options opt;
   std::string problem;
   if (!parseArgs(argc, argv, &opt, &problem)) return usage(problem);
-  bp::Strategy strategy;
-  if (!bp::parseStrategy(opt.strategy, &strategy)) return usage("unknown strategy '" + opt.strategy + "'");
-  bp::FusionMethod fusion_method;
-  if (!bp::parseFusionMethod(opt.fusion_method, &fusion_method)) return usage("--fusion-method wants median | mean");
-  if (strategy == bp::Strategy::kYoloBox && !opt.has_box) return usage("yolo_box needs --box");
   bp::PipelineConfig config;
-  config.grasp.strategy = strategy;
-  config.fusion.method = fusion_method;
-  for (const auto& kv : opt.overrides) {
-    const std::string err = bp::setParameter(&config, kv.first, kv.second);
-    if (!err.empty()) return usage(err);
-  }
-  std::string invalid = bp::validate(config.preprocess);
-  if (invalid.empty()) invalid = bp::validate(config.grasp);
-  if (!invalid.empty()) return usage(invalid);
+  problem = buildConfig(opt, &config);
+  if (!problem.empty()) return usage(problem);
   try {
-    std::cout << run(opt, config).dump(2) << std::endl;
+    std::cout << run(opt, bp::PerceptionPipeline(config)).dump(2) << std::endl;
   } catch (const bp::PerceptionError& e) {
     return printError(bp::toString(e.code()), e.what());
   } catch (const InputFileError& e) {

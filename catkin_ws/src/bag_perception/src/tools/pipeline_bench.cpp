@@ -8,19 +8,29 @@
 #include <chrono>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <pcl/io/pcd_io.h>
 
-#include "bag_perception/fusion.h"
-#include "bag_perception/grasp.h"
-#include "bag_perception/preprocess.h"
+#include "bag_perception/pipeline.h"
+#include "bag_perception/presets.h"
 #include "bag_perception/report.h"
 
 namespace bp = bag_perception;
 
 namespace {
+
+// The preset's configuration, keep_nearest_fraction overridden when keep > 0.
+bp::PipelineConfig presetConfig(const std::string& name, double keep) {
+  bp::PipelineConfig config;
+  std::string problem = bp::applyPresetFile(bp::resolvePreset(name, bp::defaultPresetDirectory()), &config);
+  if (problem.empty() && keep > 0.0) problem = bp::setParameter(&config, "keep_nearest_fraction", keep);
+  if (!problem.empty()) throw std::runtime_error(problem);
+  return config;
+}
 
 bp::Cloud::Ptr resample(const bp::Cloud& in, int width, int height) {
   bp::Cloud::Ptr out(new bp::Cloud(width, height));
@@ -41,8 +51,7 @@ double median(std::vector<double> v) {
 
 // One strategy's timings over the repeats; error set when it threw.
 struct StrategyRun {
-  bp::Strategy strategy;
-  double keep_nearest;
+  bp::PerceptionPipeline pipeline;
   std::map<std::string, std::vector<double>> stages;
   std::vector<double> totals;
   nlohmann::json grasp;
@@ -50,27 +59,20 @@ struct StrategyRun {
 };
 
 // Preprocessing and grasp of one frame, its stage times added to run.
-void timeOnce(const bp::Cloud& cloud, StrategyRun* run) {
-  bp::PreprocessConfig pre_config;
-  pre_config.keep_nearest_fraction = run->keep_nearest;
-  bp::GraspConfig grasp_config;
-  grasp_config.strategy = run->strategy;
-  const bp::PreprocessResult pre = bp::preprocess(cloud, pre_config);
-  const bp::GraspResult g = bp::computeCloudGrasps(pre.bag_cloud, pre.table, grasp_config);
+void timeOnce(const bp::Cloud::ConstPtr& cloud, StrategyRun* run) {
+  const bp::FrameResult r = run->pipeline.run({cloud}, std::nullopt);
   double total = 0.0;
-  for (const auto* t : {&pre.timings, &g.timings}) {
-    for (const auto& s : *t) {
-      run->stages[s.first].push_back(s.second);
-      total += s.second;
-    }
+  for (const auto& s : r.timings) {
+    run->stages[s.first].push_back(s.second);
+    total += s.second;
   }
   run->totals.push_back(total);
-  run->grasp = bp::toJson(g.candidates.front());
+  run->grasp = bp::toJson(r.grasp.candidates.front());
 }
 
 // Every strategy once per repeat, in turn: the strategies see the same machine state
 // (the ratios between them are what the goals compare), not one block each.
-void timeInterleaved(const bp::Cloud& cloud, int repeat, std::vector<StrategyRun>* runs) {
+void timeInterleaved(const bp::Cloud::ConstPtr& cloud, int repeat, std::vector<StrategyRun>* runs) {
   for (int i = 0; i < repeat; ++i) {
     for (auto& run : *runs) {
       if (!run.error.empty()) continue;
@@ -84,7 +86,8 @@ void timeInterleaved(const bp::Cloud& cloud, int repeat, std::vector<StrategyRun
 }
 
 nlohmann::json toRow(const StrategyRun& run) {
-  nlohmann::json row = {{"strategy", bp::toString(run.strategy)}, {"keep_nearest_fraction", run.keep_nearest}};
+  nlohmann::json row = {{"strategy", bp::toString(run.pipeline.strategy())},
+                        {"keep_nearest_fraction", run.pipeline.config().preprocess.keep_nearest_fraction}};
   if (!run.error.empty()) {
     row["error"] = run.error;
     return row;
@@ -100,18 +103,30 @@ nlohmann::json toRow(const StrategyRun& run) {
 // Depth fusion of `frames` copies of the cloud (per-pixel median), the per-frame cost the
 // fused variant adds before preprocessing.
 nlohmann::json timeFusion(const bp::Cloud::Ptr& cloud, int frames, int repeat) {
-  bp::FusionConfig config;
-  config.frames = frames;
+  const bp::PerceptionPipeline pipeline(presetConfig("seal_aware_fused", 0));
   const std::vector<bp::Cloud::ConstPtr> window(frames, cloud);
   std::vector<double> totals;
   for (int i = 0; i < repeat; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    const bp::Cloud::Ptr fused = bp::fuseFrames(window, config);
+    const bp::Cloud::ConstPtr fused = pipeline.fuse(window);
     totals.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     if (fused->size() != cloud->size()) throw std::runtime_error("fusion changed the cloud size");
   }
   return {{"strategy", "fusion_" + std::to_string(frames) + "_median"}, {"stage_median_ms", {{"fusion", median(totals)}}},
           {"total_median_ms", median(totals)}};
+}
+
+// The paper's three on the paper's preprocessing; seal_aware on it and on its own preset
+// (every above-table voxel kept).
+std::vector<StrategyRun> benchRuns(const std::string& only) {
+  const std::vector<std::pair<std::string, double>> plan = {
+      {"normal_error", 0}, {"z_error", 0}, {"ascc", 0}, {"seal_aware", 0.25}, {"seal_aware", 0}};
+  std::vector<StrategyRun> runs;
+  for (const auto& p : plan) {
+    bp::PerceptionPipeline pipeline(presetConfig(p.first, p.second));
+    if (only.empty() || bp::toString(pipeline.strategy()) == only) runs.push_back({pipeline, {}, {}, {}, {}});
+  }
+  return runs;
 }
 
 }  // namespace
@@ -150,16 +165,8 @@ int main(int argc, char** argv) {
         written = out_dir + "/" + stem + "_" + std::to_string(size.first) + "x" + std::to_string(size.second) + ".pcd";
         pcl::io::savePCDFileBinary(written, *cloud);
       }
-      // The paper's three with the paper's preprocessing; seal_aware with it and with every
-      // above-table voxel kept (keep_nearest_fraction 1.0, its recommended input).
-      const std::vector<std::pair<bp::Strategy, double>> plan = {
-          {bp::Strategy::kNormalError, 0.25}, {bp::Strategy::kZError, 0.25}, {bp::Strategy::kAscc, 0.25},
-          {bp::Strategy::kSealAware, 0.25}, {bp::Strategy::kSealAware, 1.0}};
-      std::vector<StrategyRun> runs;
-      for (const auto& p : plan) {
-        if (only.empty() || bp::toString(p.first) == only) runs.push_back({p.first, p.second, {}, {}, {}, {}});
-      }
-      timeInterleaved(*cloud, repeat, &runs);
+      std::vector<StrategyRun> runs = benchRuns(only);
+      timeInterleaved(cloud, repeat, &runs);
       for (const auto& run : runs) {
         nlohmann::json row = toRow(run);
         row["cloud"] = stem;

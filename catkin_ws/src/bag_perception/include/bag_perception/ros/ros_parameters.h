@@ -11,10 +11,15 @@
 
 namespace bag_perception {
 
-// Reads every parameter in `list` present on `nh` into `config` (absent ones keep the
-// core default). Returns an empty string, or a message naming the bad parameter.
+// Applies the preset named by ~preset (presets.h; a name in this package's config/ or a
+// path), then reads every parameter in `list` present on `nh` into `config` (absent ones
+// keep the preset's value or the core default). Returns an empty string, or a message
+// naming the bad parameter.
 std::string readParameters(const ros::NodeHandle& nh, const std::vector<ParameterInfo>& list,
                            PipelineConfig* config);
+
+// This package's config/ folder (the presets), wherever the package is.
+std::string presetDirectory();
 
 // A string parameter with a default; empty string stays an error for the caller.
 std::string readString(const ros::NodeHandle& nh, const std::string& name, const std::string& fallback);

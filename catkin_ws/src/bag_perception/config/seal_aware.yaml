@@ -1,0 +1,4 @@
+# seal_aware on single frames. It reads every above-table voxel, not the paper's nearest
+# 25 %: the footprint, outline and body tests need the whole bag and its flange.
+strategy: seal_aware
+keep_nearest_fraction: 1.0

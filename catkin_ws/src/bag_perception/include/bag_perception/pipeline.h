@@ -1,0 +1,55 @@
+// The perception pipeline as one object: depth fusion -> preprocessing -> (detector box)
+// -> grasp strategy, built from one PipelineConfig. grasp_cli and pipeline_bench run it on
+// files; the Preprocess and Grasp nodelets each run their half of it on messages.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bag_perception/parameters.h"
+
+namespace bag_perception {
+
+// One frame's answer: the ranked candidates and what produced them.
+struct FrameResult {
+  Cloud::ConstPtr cloud;                       // the input, fused when several frames were given
+  int fused_frames = 1;
+  std::optional<PreprocessResult> preprocess;  // every strategy but yolo_box
+  GraspResult grasp;                           // candidates best first (+ seal_aware's terms)
+  std::optional<BoxGraspResult> box_grasp;     // yolo_box only
+  StageTimings timings;                        // every stage, in execution order
+};
+
+class PerceptionPipeline {
+ public:
+  // Throws PerceptionError(kBadConfig) naming the offending field.
+  explicit PerceptionPipeline(const PipelineConfig& config);
+
+  const PipelineConfig& config() const { return config_; }
+  Strategy strategy() const { return config_.grasp.strategy; }
+  // yolo_box reads the organized cloud and a box; every other strategy the bag cluster.
+  bool readsBagCloud() const { return strategy() != Strategy::kYoloBox; }
+  // seal_aware takes a detector box as a prior when one is given.
+  bool takesBoxPrior() const { return strategy() == Strategy::kSealAware; }
+
+  // Per-pixel fusion of frames of one static view (fusion settings, frames = their count);
+  // one frame passes unchanged.
+  Cloud::ConstPtr fuse(const std::vector<Cloud::ConstPtr>& frames) const;
+  // Table removal, voxel grid, nearest fraction, largest cluster not near an excluded point.
+  PreprocessResult preprocess(const Cloud& cloud, const std::vector<Eigen::Vector3f>& exclude_points = {}) const;
+  // The strategy on the bag cluster; box (seal_aware only, may be null) is the detector's.
+  GraspResult graspBag(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,
+                       const BoxPrior* box = nullptr) const;
+  // yolo_box on the organized cloud (or a region of it and the box moved with it).
+  BoxGraspResult graspBox(const Cloud& organized, const PixelBox& box) const;
+
+  // The whole pipeline on the frames of one view; box is yolo_box's input (required) and
+  // seal_aware's prior (optional), ignored by the others.
+  FrameResult run(const std::vector<Cloud::ConstPtr>& frames, const std::optional<PixelBox>& box) const;
+
+ private:
+  PipelineConfig config_;
+};
+
+}  // namespace bag_perception

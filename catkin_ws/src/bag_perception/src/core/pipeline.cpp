@@ -1,0 +1,63 @@
+#include "bag_perception/pipeline.h"
+
+#include "bag_perception/stage_timer.h"
+
+namespace bag_perception {
+
+PerceptionPipeline::PerceptionPipeline(const PipelineConfig& config) : config_(config) {
+  const std::string problem = validate(config_);
+  if (!problem.empty()) throw PerceptionError(ErrorCode::kBadConfig, problem);
+}
+
+Cloud::ConstPtr PerceptionPipeline::fuse(const std::vector<Cloud::ConstPtr>& frames) const {
+  if (frames.size() == 1) return frames.front();
+  FusionConfig fusion = config_.fusion;
+  fusion.frames = static_cast<int>(frames.size());
+  if (fusion.min_valid > fusion.frames) fusion.min_valid = fusion.frames;
+  return fuseFrames(frames, fusion);
+}
+
+PreprocessResult PerceptionPipeline::preprocess(const Cloud& cloud,
+                                                const std::vector<Eigen::Vector3f>& exclude_points) const {
+  if (exclude_points.empty()) return bag_perception::preprocess(cloud, config_.preprocess);
+  PreprocessConfig config = config_.preprocess;
+  config.exclude_points = exclude_points;
+  return bag_perception::preprocess(cloud, config);
+}
+
+GraspResult PerceptionPipeline::graspBag(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,
+                                         const BoxPrior* box) const {
+  return computeCloudGrasps(bag_cloud, table, config_.grasp, takesBoxPrior() ? box : nullptr);
+}
+
+BoxGraspResult PerceptionPipeline::graspBox(const Cloud& organized, const PixelBox& box) const {
+  if (strategy() != Strategy::kYoloBox) {
+    throw PerceptionError(ErrorCode::kBadConfig, toString(strategy()) + " does not grasp a box centre");
+  }
+  return boxCentreGrasp(organized, box, config_.grasp.box);
+}
+
+FrameResult PerceptionPipeline::run(const std::vector<Cloud::ConstPtr>& frames,
+                                    const std::optional<PixelBox>& box) const {
+  if (frames.empty() || !frames.front()) throw PerceptionError(ErrorCode::kEmptyInput, "no frames given");
+  FrameResult out;
+  out.cloud = fuse(frames);
+  out.fused_frames = static_cast<int>(frames.size());
+  if (!readsBagCloud()) {
+    if (!box) throw PerceptionError(ErrorCode::kBadConfig, "yolo_box needs a detector box");
+    StageTimer timer(&out.timings);
+    out.box_grasp = graspBox(*out.cloud, *box);
+    timer.mark("box_centre");
+    out.grasp.candidates.push_back(out.box_grasp->candidate);
+    return out;
+  }
+  out.preprocess = preprocess(*out.cloud);
+  std::optional<BoxPrior> prior;
+  if (box && takesBoxPrior()) prior = makeBoxPrior(*out.cloud, *box);
+  out.grasp = graspBag(out.preprocess->bag_cloud, out.preprocess->table, prior ? &*prior : nullptr);
+  out.timings = out.preprocess->timings;
+  out.timings.insert(out.timings.end(), out.grasp.timings.begin(), out.grasp.timings.end());
+  return out;
+}
+
+}  // namespace bag_perception
