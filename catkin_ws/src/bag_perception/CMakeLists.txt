@@ -90,6 +90,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_real_captures.cpp
     test/test_box_grasp.cpp
     test/test_parameters.cpp
+    test/test_presets.cpp
     test/test_seal_aware.cpp
     test/test_fusion.cpp
     test/test_stream.cpp)

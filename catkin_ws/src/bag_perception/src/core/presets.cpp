@@ -25,11 +25,8 @@ std::string applyKey(const std::string& key, const YAML::Node& value, PipelineCo
     return parseFusionMethod(text, &config->fusion.method) ? "" : "fusion_method must be median | mean, got '" + text + "'";
   }
   double number = 0.0;
-  if (!YAML::convert<double>::decode(value, number)) {
-    double unused;
-    return getParameter(*config, key, &unused) ? key + " must be a number, got '" + text + "'"
-                                               : "unknown key '" + key + "'";
-  }
+  if (!getParameter(*config, key, &number)) return "unknown key '" + key + "'";
+  if (!YAML::convert<double>::decode(value, number)) return key + " must be a number, got '" + text + "'";
   return setParameter(config, key, number);
 }
 
