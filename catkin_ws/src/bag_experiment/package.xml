@@ -15,4 +15,5 @@
   <exec_depend>bag_detector_py</exec_depend>
   <exec_depend>ur5_suction_control</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
 </package>

@@ -175,10 +175,10 @@ def sample_until(ps, watched, seconds, rss_log=None, published=None):
 # ---------------------------------------------------------------- configurations
 def perception_nodelets(ps, manager):
     load(ps, manager, "bag_perception/Preprocess", "preprocess")
-    load(ps, manager, "bag_perception/Preprocess", "preprocess_all", "_keep_nearest_fraction:=1.0")
+    load(ps, manager, "bag_perception/Preprocess", "preprocess_all", "_preset:=seal_aware")
     for label, node, strategy, pre in STRATEGIES:
         remap = [f"preprocess/bag_cloud:=/{pre}/bag_cloud", f"preprocess/table:=/{pre}/table"] if pre else []
-        load(ps, manager, "bag_perception/Grasp", node, f"_strategy:={strategy}", *remap)
+        load(ps, manager, "bag_perception/Grasp", node, f"_preset:={strategy}", *remap)
 
 
 def camera_tf_args(frames_dir):

@@ -25,16 +25,11 @@ from bag_sim.scene import build_scene
 
 from .grid import BEYOND_METHODS, PAPER_METHODS, scene_spec
 from bag_sim.progress import progress
-from .session import FUSION_FRAMES
+from .presets import fusion_frames
 
-CLI_ARGS = {
-    "yolo_box": ["--strategy", "yolo_box"],
-    "normal_error": ["--strategy", "normal_error"],
-    "z_error": ["--strategy", "z_error"],
-    "ascc": ["--strategy", "ascc"],
-    "seal_aware": ["--strategy", "seal_aware", "--set", "keep_nearest_fraction=1.0"],
-    "seal_aware_fused": ["--strategy", "seal_aware", "--set", "keep_nearest_fraction=1.0"],
-}
+# Every method on bag_perception's preset of its name, as the nodelets run it.
+CLI_ARGS = {method: ["--preset", method]
+            for method in ("yolo_box", "normal_error", "z_error", "ascc", "seal_aware", "seal_aware_fused")}
 MAX_ATTEMPTS = 3
 
 
@@ -65,7 +60,7 @@ def perceive_trial(trial, strategies, cli, detector, cam, workdir):
     scene = build_scene(scene_spec(trial))
     frames = [render(scene, cam, seed=trial.seed)]
     if "seal_aware_fused" in strategies:
-        frames += [render(scene, cam, seed=trial.seed * 1000 + i) for i in range(1, FUSION_FRAMES)]
+        frames += [render(scene, cam, seed=trial.seed * 1000 + i) for i in range(1, fusion_frames("seal_aware_fused"))]
     paths = []
     for i, f in enumerate(frames):
         paths.append(os.path.join(workdir, "f%d.pcd" % i))

@@ -8,18 +8,20 @@ import sys
 import time
 from pathlib import Path
 
+from .presets import fusion_frames
+
 STRATEGY_NODES = {"yolo_box": "grasp_yg", "normal_error": "grasp_ne", "z_error": "grasp_ze", "ascc": "grasp_ascc",
                   "seal_aware": "grasp_sa", "seal_aware_fused": "grasp_sa_fused"}
-# Beyond the paper: seal_aware reads every above-table voxel (keep 1.0), once
-# from single frames and once from FUSION_FRAMES fused frames, through Preprocess nodelets of its own.
-FUSION_FRAMES = 5
-BEYOND_PREPROCESS = {"seal_aware": ("preprocess_all", []),
-                     "seal_aware_fused": ("preprocess_fused", [f"_fusion_frames:={FUSION_FRAMES}"])}
+# Every method runs on bag_perception's preset of its name (config/<method>.yaml). The paper's
+# share one Preprocess nodelet (the paper's preprocessing); the methods beyond the paper
+# have Preprocess nodelets of their own, on their presets (seal_aware_fused fuses frames).
+BEYOND_PREPROCESS = {"seal_aware": "preprocess_all", "seal_aware_fused": "preprocess_fused"}
+FUSION_FRAMES = fusion_frames("seal_aware_fused")
 
 
 def preprocess_node(strategy):
     """Name of the Preprocess nodelet that feeds `strategy`'s Grasp nodelet."""
-    return BEYOND_PREPROCESS[strategy][0] if strategy in BEYOND_PREPROCESS else "preprocess"
+    return BEYOND_PREPROCESS.get(strategy, "preprocess")
 
 
 def session_commands(strategies, time_scale):
@@ -32,16 +34,14 @@ def session_commands(strategies, time_scale):
     ]
     for strategy in strategies:
         node = STRATEGY_NODES.get(strategy, f"grasp_{strategy}")
+        remap = []
         if strategy in BEYOND_PREPROCESS:
-            pre, extra = BEYOND_PREPROCESS[strategy]
+            pre = BEYOND_PREPROCESS[strategy]
             cmds.append((pre, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Preprocess", "perception_manager",
-                               f"__name:={pre}", "_keep_nearest_fraction:=1.0", *extra]))
-            cmds.append((node, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Grasp", "perception_manager",
-                                f"__name:={node}", "_strategy:=seal_aware",
-                                f"preprocess/bag_cloud:=/{pre}/bag_cloud", f"preprocess/table:=/{pre}/table"]))
-            continue
+                               f"__name:={pre}", f"_preset:={strategy}"]))
+            remap = [f"preprocess/bag_cloud:=/{pre}/bag_cloud", f"preprocess/table:=/{pre}/table"]
         cmds.append((node, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Grasp", "perception_manager",
-                            f"__name:={node}", f"_strategy:={strategy}"]))
+                            f"__name:={node}", f"_preset:={strategy}", *remap]))
     if "yolo_box" in strategies:
         cmds.append(("detector", ["rosrun", "bag_detector_py", "detector_node", "__ns:=bag_detector",
                                   "camera/color/image_raw:=/camera/color/image_raw"]))

@@ -25,8 +25,7 @@ class SealTermsMatchCli(unittest.TestCase):
         self.assertEqual(candidates.strategy, "seal_aware")
         self.assertEqual(len(terms.candidates), len(candidates.candidates))
         self.assertGreater(len(terms.candidates), 0)
-        out = subprocess.run(["rosrun", "bag_perception", "grasp_cli", "--strategy", "seal_aware",
-                              "--set", "keep_nearest_fraction=1.0", cloud_path],
+        out = subprocess.run(["rosrun", "bag_perception", "grasp_cli", "--preset", "seal_aware", cloud_path],
                              check=True, capture_output=True, text=True).stdout
         cli = json.loads(out)
         g = cli["grasp"]

@@ -1,0 +1,42 @@
+"""The Python side runs every method on bag_perception's preset of its name: the session's
+nodelet lines and the offline path name the preset, the fused frame count is read from it,
+and the README's rosrun session shows the same perception lines."""
+from pathlib import Path
+
+import pytest
+
+from bag_experiment.offline import CLI_ARGS
+from bag_experiment.presets import PRESET_DIR, fusion_frames, load_preset
+from bag_experiment.session import FUSION_FRAMES, STRATEGY_NODES, session_commands
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def test_every_method_has_a_preset_of_its_strategy():
+    for method in STRATEGY_NODES:
+        assert load_preset(method)["strategy"] == method.replace("_fused", "")
+    with pytest.raises(KeyError, match="no bag_perception preset"):
+        load_preset("no_such_method")
+
+
+def test_fused_frames_come_from_the_preset():
+    assert FUSION_FRAMES == fusion_frames("seal_aware_fused") == 5
+    assert fusion_frames("seal_aware") == 1 and fusion_frames("normal_error") == 1
+
+
+def test_nodelets_and_offline_path_load_the_method_preset():
+    cmds = dict(session_commands(list(STRATEGY_NODES), 1.0))
+    for method, node in STRATEGY_NODES.items():
+        assert f"_preset:={method}" in cmds[node], node
+        assert not any(a.startswith(("_strategy:=", "_keep_nearest_fraction:=")) for a in cmds[node])
+        assert CLI_ARGS[method] == ["--preset", method]
+    assert "_preset:=seal_aware" in cmds["preprocess_all"]
+    assert "_preset:=seal_aware_fused" in cmds["preprocess_fused"]
+    assert PRESET_DIR == REPO / "catkin_ws" / "src" / "bag_perception" / "config"
+
+
+def test_readme_session_shows_the_session_perception_lines():
+    readme = (REPO / "README.md").read_text()
+    for name, argv in session_commands(list(STRATEGY_NODES), 1.0):
+        if "bag_perception/" in " ".join(argv):
+            assert " ".join(argv) in readme, name
