@@ -114,6 +114,37 @@ class BadInputThenGood(unittest.TestCase):
         self.assertNotEqual(proc.returncode, 0)
         self.assertIn("query_radius", proc.stdout + proc.stderr)
 
+    def test_unknown_preset_stops_nodelet_naming_the_file(self):
+        for nodelet in ("bag_perception/Grasp", "bag_perception/Preprocess"):
+            proc = subprocess.run(
+                ["rosrun", "nodelet", "nodelet", "standalone", nodelet, "__name:=bad_preset", "_preset:=no_such_preset"],
+                capture_output=True, text=True, timeout=60, env=dict(os.environ))
+            self.assertNotEqual(proc.returncode, 0, nodelet)
+            self.assertIn("config/no_such_preset.yaml: cannot be read", proc.stdout + proc.stderr, nodelet)
+
+    def _advertised_by(self, name, *params):
+        """Topics a standalone Grasp nodelet advertises under its name once it is up."""
+        proc = subprocess.Popen(["rosrun", "nodelet", "nodelet", "standalone", "bag_perception/Grasp",
+                                 f"__name:={name}", *params],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=dict(os.environ))
+        try:
+            deadline = time.time() + 30.0
+            while time.time() < deadline:
+                topics = {t for t, _ in rospy.get_published_topics() if t.startswith(f"/{name}/")}
+                if f"/{name}/candidates" in topics:
+                    return topics
+                self.assertIsNone(proc.poll(), f"{name} exited")
+                time.sleep(0.2)
+            self.fail(f"{name} never advertised its candidates")
+        finally:
+            proc.terminate()
+            proc.wait(timeout=20)
+
+    def test_explicit_strategy_applies_over_the_preset(self):
+        # seal_aware's preset advertises ~seal_terms; with ~strategy ascc over it, it does not.
+        self.assertIn("/preset_sa/seal_terms", self._advertised_by("preset_sa", "_preset:=seal_aware"))
+        self.assertNotIn("/preset_ascc/seal_terms",
+                         self._advertised_by("preset_ascc", "_preset:=seal_aware", "_strategy:=ascc"))
 
 if __name__ == "__main__":
     rospy.init_node("bad_input_then_good")
