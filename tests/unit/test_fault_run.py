@@ -60,7 +60,7 @@ def test_cause_names_the_dead_node():
 
 def test_nodelets_of_the_manager_are_its_load_lines():
     session = Session("/tmp/bagpick_fault_test_logs", ["normal_error", "seal_aware"])
-    assert session.nodelets_of("perception_manager") == ["preprocess", "grasp_ne", "preprocess_all", "grasp_sa"]
+    assert session.nodelets_of("perception_manager") == ["preprocess", "grasp_ne", "grasp_sa"]
     assert session.nodelets_of("oracle") == []
 
 

@@ -30,7 +30,8 @@ def test_nodelets_and_offline_path_load_the_method_preset():
         assert f"_preset:={method}" in cmds[node], node
         assert not any(a.startswith(("_strategy:=", "_keep_nearest_fraction:=")) for a in cmds[node])
         assert CLI_ARGS[method] == ["--preset", method]
-    assert "_preset:=seal_aware" in cmds["preprocess_all"]
+    assert "_extra_outputs:=[seal_aware]" in cmds["preprocess"]
+    assert "preprocess/bag_cloud:=/preprocess/seal_aware/bag_cloud" in cmds["grasp_sa"]
     assert "_preset:=seal_aware_fused" in cmds["preprocess_fused"]
     assert PRESET_DIR == REPO / "catkin_ws" / "src" / "bag_perception" / "config"
 

@@ -2,7 +2,7 @@
 """make bench-stream / make soak: the perception nodelets on a 30 Hz 848x480 stream.
 
 bench: in one run, on the same bag_sim frames (rendered into results/ when missing),
-  1. one_manager: CloudReplay + Preprocess (keep 0.25) + Preprocess (keep 1.0) + Grasp
+  1. one_manager: CloudReplay + Preprocess (keep 0.25, and keep 1.0 as an extra output) + Grasp
      NE/ZE/ASCC/yolo_box/seal_aware + StreamTracer in one nodelet manager pinned to one
      core; the detector as its own process on the other core;
   2. cross_process: the same, with CloudReplay in its own process (the cloud serialized
@@ -29,7 +29,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[4]
 STRATEGIES = [("NE", "grasp_ne", "normal_error", "preprocess"), ("ZE", "grasp_ze", "z_error", "preprocess"),
               ("ASCC", "grasp_ascc", "ascc", "preprocess"), ("YG", "grasp_yg", "yolo_box", None),
-              ("SA", "grasp_sa", "seal_aware", "preprocess_all")]
+              ("SA", "grasp_sa", "seal_aware", "preprocess/seal_aware")]
 SCENES = [(size, tilt, orient) for size in ("small", "big") for tilt in (0, 30) for orient in (0, 90)]
 PCL_ROS_LIBS = ("filters", "segmentation")
 MANAGER_CPU, OTHER_CPU = "1", "0"
@@ -174,8 +174,7 @@ def sample_until(ps, watched, seconds, rss_log=None, published=None):
 
 # ---------------------------------------------------------------- configurations
 def perception_nodelets(ps, manager):
-    load(ps, manager, "bag_perception/Preprocess", "preprocess")
-    load(ps, manager, "bag_perception/Preprocess", "preprocess_all", "_preset:=seal_aware")
+    load(ps, manager, "bag_perception/Preprocess", "preprocess", "_extra_outputs:=[seal_aware]")
     for label, node, strategy, pre in STRATEGIES:
         remap = [f"preprocess/bag_cloud:=/{pre}/bag_cloud", f"preprocess/table:=/{pre}/table"] if pre else []
         load(ps, manager, "bag_perception/Grasp", node, f"_preset:={strategy}", *remap)
@@ -340,7 +339,7 @@ def strategy_rows(summary, core):
         if not s:
             rows.append(f"| {label} | 0 | {settled} | – | – | – | – | – |")
             continue
-        pre_s = stages.get(f"/{pre}", {}) if pre else {}
+        pre_s = stages.get("/" + pre.split("/")[0], {}) if pre else {}  # the nodelet of the output
         cpu = (s.get("cpu_ms_mean") or 0) + (pre_s.get("cpu_ms_mean") or 0)
         ref = core.get(strategy, float("nan"))
         ratio = s["latency_ms_p50"] / ref if s.get("latency_ms_p50") and ref == ref else float("nan")
@@ -443,7 +442,7 @@ def write_soak_report(report_dir, summary, rss, args):
     names = [k for k in rss[0] if k not in ("t", "published")] if rss else []
     lines = ["# Soak (`make soak`)", "",
              f"{summary['published']} frames published at {args.rate:.0f} Hz ({args.frames} requested) by "
-             "CloudReplay into one manager with Preprocess (keep 0.25 and 1.0), every Grasp strategy and the "
+             "CloudReplay into one manager with Preprocess (keep 0.25, keep 1.0 as an extra output), every Grasp strategy and the "
              "StreamTracer; the detector as its own process. RSS sampled every second.", "", machine_note(), "",
              "| process | RSS at 60 s (MB) | RSS at the last frame (MB) | growth (MB) | max (MB) | RSS of the last 60 s: min – max |",
              "|---|---:|---:|---:|---:|---|"]

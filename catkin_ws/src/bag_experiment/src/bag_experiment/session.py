@@ -13,33 +13,43 @@ from .presets import fusion_frames
 STRATEGY_NODES = {"yolo_box": "grasp_yg", "normal_error": "grasp_ne", "z_error": "grasp_ze", "ascc": "grasp_ascc",
                   "seal_aware": "grasp_sa", "seal_aware_fused": "grasp_sa_fused"}
 # Every method runs on bag_perception's preset of its name (config/<method>.yaml). The paper's
-# share one Preprocess nodelet (the paper's preprocessing); the methods beyond the paper
-# have Preprocess nodelets of their own, on their presets (seal_aware_fused fuses frames).
-BEYOND_PREPROCESS = {"seal_aware": "preprocess_all", "seal_aware_fused": "preprocess_fused"}
+# share one Preprocess nodelet (the paper's preprocessing), which also gives seal_aware its
+# bag cloud from the same table fit and voxel grid (~extra_outputs); seal_aware_fused fuses
+# frames first, so it has a Preprocess of its own.
+SHARED_PREPROCESS_OUTPUTS = ("seal_aware",)
+OWN_PREPROCESS = {"seal_aware_fused": "preprocess_fused"}
 FUSION_FRAMES = fusion_frames("seal_aware_fused")
 
 
 def preprocess_node(strategy):
     """Name of the Preprocess nodelet that feeds `strategy`'s Grasp nodelet."""
-    return BEYOND_PREPROCESS.get(strategy, "preprocess")
+    return OWN_PREPROCESS.get(strategy, "preprocess")
+
+
+def preprocess_topics(strategy):
+    """Namespace of the bag cloud and table `strategy`'s Grasp nodelet reads."""
+    node = preprocess_node(strategy)
+    return f"/{node}/{strategy}" if strategy in SHARED_PREPROCESS_OUTPUTS else f"/{node}"
 
 
 def session_commands(strategies, time_scale):
     """(name, argv) of every node, in start order. The same lines are in the README."""
+    extra = [s for s in strategies if s in SHARED_PREPROCESS_OUTPUTS]
     cmds = [
         ("oracle", ["rosrun", "bag_sim", "oracle_node"]),
         ("perception_manager", ["rosrun", "nodelet", "nodelet", "manager", "__name:=perception_manager"]),
         ("preprocess", ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Preprocess", "perception_manager",
-                        "__name:=preprocess"]),
+                        "__name:=preprocess", *([f"_extra_outputs:=[{','.join(extra)}]"] if extra else [])]),
     ]
     for strategy in strategies:
         node = STRATEGY_NODES.get(strategy, f"grasp_{strategy}")
-        remap = []
-        if strategy in BEYOND_PREPROCESS:
-            pre = BEYOND_PREPROCESS[strategy]
+        if strategy in OWN_PREPROCESS:
+            pre = OWN_PREPROCESS[strategy]
             cmds.append((pre, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Preprocess", "perception_manager",
                                f"__name:={pre}", f"_preset:={strategy}"]))
-            remap = [f"preprocess/bag_cloud:=/{pre}/bag_cloud", f"preprocess/table:=/{pre}/table"]
+        topics = preprocess_topics(strategy)
+        remap = [] if topics == "/preprocess" else [f"preprocess/bag_cloud:={topics}/bag_cloud",
+                                                    f"preprocess/table:={topics}/table"]
         cmds.append((node, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Grasp", "perception_manager",
                             f"__name:={node}", f"_preset:={strategy}", *remap]))
     if "yolo_box" in strategies:

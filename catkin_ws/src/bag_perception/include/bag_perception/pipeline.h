@@ -38,6 +38,12 @@ class PerceptionPipeline {
   Cloud::ConstPtr fuse(const std::vector<Cloud::ConstPtr>& frames) const;
   // Table removal, voxel grid, nearest fraction, largest cluster not near an excluded point.
   PreprocessResult preprocess(const Cloud& cloud, const std::vector<Eigen::Vector3f>& exclude_points = {}) const;
+  // The same in two halves (preprocess.h): a frame's table and voxels can feed several
+  // pipelines whose sharesTableAndVoxels() holds.
+  AboveTable voxelsAboveTable(const Cloud& cloud) const;
+  PreprocessResult nearestCluster(const AboveTable& stage, const std::vector<Eigen::Vector3f>& exclude_points) const;
+  // Same fusion and the same table and voxel settings: one AboveTable serves both.
+  bool sharesTableAndVoxels(const PerceptionPipeline& other) const;
   // The strategy on the bag cluster; box (seal_aware only, may be null) is the detector's.
   GraspResult graspBag(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,
                        const BoxPrior* box = nullptr) const;

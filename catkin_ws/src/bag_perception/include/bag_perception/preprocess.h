@@ -56,6 +56,25 @@ struct PreprocessResult {
 // Throws PerceptionError (kEmptyInput, kNoValidPoints, kNoPlane, kNoCluster, kBadConfig).
 PreprocessResult preprocess(const Cloud& input, const PreprocessConfig& config);
 
+// preprocess() in two halves, so that outputs differing only in keep_nearest_fraction,
+// clustering or exclusions share one table fit and voxel grid of a frame.
+struct AboveTable {
+  PlaneModel table;
+  Cloud::Ptr voxels;  // every above-table voxel
+  int valid_points = 0;
+  int above_table_points = 0;
+  pcl::PCLHeader header;  // the input's
+  StageTimings timings;
+};
+// Finite points, RANSAC table, above-table split, voxel grid (kEmptyInput, kNoValidPoints,
+// kNoPlane, kBadConfig).
+AboveTable voxelsAboveTable(const Cloud& input, const PreprocessConfig& config);
+// The nearest fraction of those voxels and its largest cluster not excluded (kNoCluster,
+// kBadConfig); timings continue the stage's.
+PreprocessResult nearestCluster(const AboveTable& stage, const PreprocessConfig& config);
+// Whether both configs give the same AboveTable for a frame.
+bool sameTableAndVoxels(const PreprocessConfig& a, const PreprocessConfig& b);
+
 // Building blocks, exposed for tests and for the other strategies.
 // Every stride-th finite point of input; *finite_count = all finite points.
 Cloud::Ptr sampleFinite(const Cloud& input, int stride, int* finite_count);

@@ -19,10 +19,26 @@ Cloud::ConstPtr PerceptionPipeline::fuse(const std::vector<Cloud::ConstPtr>& fra
 
 PreprocessResult PerceptionPipeline::preprocess(const Cloud& cloud,
                                                 const std::vector<Eigen::Vector3f>& exclude_points) const {
-  if (exclude_points.empty()) return bag_perception::preprocess(cloud, config_.preprocess);
+  return nearestCluster(voxelsAboveTable(cloud), exclude_points);
+}
+
+AboveTable PerceptionPipeline::voxelsAboveTable(const Cloud& cloud) const {
+  return bag_perception::voxelsAboveTable(cloud, config_.preprocess);
+}
+
+PreprocessResult PerceptionPipeline::nearestCluster(const AboveTable& stage,
+                                                    const std::vector<Eigen::Vector3f>& exclude_points) const {
+  if (exclude_points.empty()) return bag_perception::nearestCluster(stage, config_.preprocess);
   PreprocessConfig config = config_.preprocess;
   config.exclude_points = exclude_points;
-  return bag_perception::preprocess(cloud, config);
+  return bag_perception::nearestCluster(stage, config);
+}
+
+bool PerceptionPipeline::sharesTableAndVoxels(const PerceptionPipeline& other) const {
+  const FusionConfig& a = config_.fusion;
+  const FusionConfig& b = other.config_.fusion;
+  return a.frames == b.frames && a.min_valid == b.min_valid && a.method == b.method &&
+         sameTableAndVoxels(config_.preprocess, other.config_.preprocess);
 }
 
 GraspResult PerceptionPipeline::graspBag(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,

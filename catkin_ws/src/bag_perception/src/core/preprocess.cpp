@@ -256,46 +256,69 @@ Cloud::Ptr largestCluster(const Cloud::ConstPtr& cloud, const PreprocessConfig& 
                                                    " clusters lie within exclude_radius of an excluded point");
 }
 
-PreprocessResult preprocess(const Cloud& input, const PreprocessConfig& config) {
+AboveTable voxelsAboveTable(const Cloud& input, const PreprocessConfig& config) {
   const std::string problem = validate(config);
   if (!problem.empty()) throw PerceptionError(ErrorCode::kBadConfig, problem);
   if (input.empty()) throw PerceptionError(ErrorCode::kEmptyInput, "input cloud has no points");
 
-  PreprocessResult result;
-  StageTimer timer(&result.timings);
+  AboveTable stage;
+  stage.header = input.header;
+  StageTimer timer(&stage.timings);
   // No NaN-free copy of the full cloud: the plane fits on a finite sample and the one
   // pass of splitAtPlane drops NaN points by itself.
-  const Cloud::Ptr samples = sampleFinite(input, config.plane_fit_stride, &result.valid_points);
-  if (result.valid_points == 0) {
+  const Cloud::Ptr samples = sampleFinite(input, config.plane_fit_stride, &stage.valid_points);
+  if (stage.valid_points == 0) {
     throw PerceptionError(ErrorCode::kNoValidPoints,
                           "all " + std::to_string(input.size()) + " input points are NaN/inf");
   }
   timer.mark("nan_removal");
 
-  result.table = fitTablePlane(samples, config);
-  Cloud::Ptr above = splitAtPlane(input, config.plane_distance_threshold, &result.table);
-  const double needed = config.min_plane_inlier_fraction * static_cast<double>(result.valid_points);
-  if (result.table.inliers < 3 || result.table.inliers < needed) {
+  stage.table = fitTablePlane(samples, config);
+  Cloud::Ptr above = splitAtPlane(input, config.plane_distance_threshold, &stage.table);
+  const double needed = config.min_plane_inlier_fraction * static_cast<double>(stage.valid_points);
+  if (stage.table.inliers < 3 || stage.table.inliers < needed) {
     std::ostringstream msg;
-    msg << "largest plane holds " << result.table.inliers << " of " << result.valid_points
+    msg << "largest plane holds " << stage.table.inliers << " of " << stage.valid_points
         << " points, below min_plane_inlier_fraction " << config.min_plane_inlier_fraction;
     throw PerceptionError(ErrorCode::kNoPlane, msg.str());
   }
-  result.above_table_points = static_cast<int>(above->size());
+  stage.above_table_points = static_cast<int>(above->size());
   timer.mark("table_removal");
 
-  Cloud::Ptr voxels = voxelDownsample(above, config.voxel_leaf_size);
-  result.voxel_points = static_cast<int>(voxels->size());
+  stage.voxels = voxelDownsample(above, config.voxel_leaf_size);
   timer.mark("voxel_grid");
+  return stage;
+}
 
-  Cloud::Ptr nearest = keepNearest(*voxels, config.viewpoint, config.keep_nearest_fraction);
+PreprocessResult nearestCluster(const AboveTable& stage, const PreprocessConfig& config) {
+  const std::string problem = validate(config);
+  if (!problem.empty()) throw PerceptionError(ErrorCode::kBadConfig, problem);
+  PreprocessResult result;
+  result.table = stage.table;
+  result.valid_points = stage.valid_points;
+  result.above_table_points = stage.above_table_points;
+  result.voxel_points = static_cast<int>(stage.voxels->size());
+  result.timings = stage.timings;
+  StageTimer timer(&result.timings);
+  Cloud::Ptr nearest = keepNearest(*stage.voxels, config.viewpoint, config.keep_nearest_fraction);
   result.kept_points = static_cast<int>(nearest->size());
   timer.mark("keep_nearest");
 
   result.bag_cloud = largestCluster(nearest, config, &result.clusters, &result.excluded_clusters);
-  result.bag_cloud->header = input.header;
+  result.bag_cloud->header = stage.header;
   timer.mark("clustering");
   return result;
+}
+
+PreprocessResult preprocess(const Cloud& input, const PreprocessConfig& config) {
+  return nearestCluster(voxelsAboveTable(input, config), config);
+}
+
+bool sameTableAndVoxels(const PreprocessConfig& a, const PreprocessConfig& b) {
+  return a.plane_distance_threshold == b.plane_distance_threshold &&
+         a.plane_max_iterations == b.plane_max_iterations && a.plane_fit_stride == b.plane_fit_stride &&
+         a.min_plane_inlier_fraction == b.min_plane_inlier_fraction && a.voxel_leaf_size == b.voxel_leaf_size &&
+         a.viewpoint == b.viewpoint;
 }
 
 }  // namespace bag_perception

@@ -18,6 +18,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "bag_perception/pipeline.h"
+#include "bag_perception/presets.h"
 #include "bag_perception/ros/conversions.h"
 #include "bag_perception/ros/ros_parameters.h"
 #include "bag_perception/ros/trace.h"
@@ -39,12 +40,14 @@ class PreprocessNodelet : public nodelet::Nodelet {
       NODELET_FATAL_STREAM("refusing to start: " << problem);
       throw std::invalid_argument(problem);
     }
-    pipeline_ = std::make_unique<PerceptionPipeline>(config);
-    const FusionConfig& fusion = pipeline_->config().fusion;
+    outputs_.push_back(makeOutput(pnh, "", config));
+    problem = readExtraOutputs(pnh);
+    if (!problem.empty()) {
+      NODELET_FATAL_STREAM("refusing to start: " << problem);
+      throw std::invalid_argument(problem);
+    }
     log_ = std::make_unique<CauseThrottledLog>(getName(), 2.0);
-    fusion_ = std::make_unique<TemporalFusion>(fusion);
-    bag_pub_ = pnh.advertise<sensor_msgs::PointCloud2>("bag_cloud", 1);
-    table_pub_ = pnh.advertise<bag_msgs::PlaneCoefficients>("table", 1);
+    fusion_ = std::make_unique<TemporalFusion>(pipeline().config().fusion);
     trace_pub_ = nh.advertise<bag_msgs::StageTrace>("perception_trace", 100);
     cloud_sub_ = nh.subscribe("camera/depth/color/points", 1, &PreprocessNodelet::onCloud, this);
     // Multi-bag picking: a task node passes over a bag that would not seal.
@@ -53,6 +56,48 @@ class PreprocessNodelet : public nodelet::Nodelet {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     NODELET_INFO_STREAM("listening on " << cloud_sub_.getTopic());
+  }
+
+  // One published bag cloud + table: the nodelet's own (~bag_cloud, ~table) or an extra
+  // output's (~NAME/bag_cloud, ~NAME/table).
+  struct Output {
+    std::string name;
+    std::unique_ptr<PerceptionPipeline> pipeline;
+    ros::Publisher bag_pub, table_pub;
+  };
+
+  static Output makeOutput(ros::NodeHandle& pnh, const std::string& name, const PipelineConfig& config) {
+    const std::string prefix = name.empty() ? "" : name + "/";
+    return {name, std::make_unique<PerceptionPipeline>(config),
+            pnh.advertise<sensor_msgs::PointCloud2>(prefix + "bag_cloud", 1),
+            pnh.advertise<bag_msgs::PlaneCoefficients>(prefix + "table", 1)};
+  }
+
+  const PerceptionPipeline& pipeline() const { return *outputs_.front().pipeline; }
+
+  // ~extra_outputs: presets whose bag cloud comes from this nodelet's table fit and voxel
+  // grid of the same frame (they may differ in keep_nearest_fraction and clustering only).
+  std::string readExtraOutputs(ros::NodeHandle& pnh) {
+    std::vector<std::string> names;
+    if (!pnh.hasParam("extra_outputs")) return "";
+    if (!pnh.getParam("extra_outputs", names)) {
+      return "parameter " + pnh.resolveName("extra_outputs") + " must be a list of preset names";
+    }
+    for (const auto& name : names) {
+      if (name.empty() || name.find('/') != std::string::npos || name.find(".yaml") != std::string::npos) {
+        return "parameter " + pnh.resolveName("extra_outputs") + ": '" + name + "' is not a preset name";
+      }
+      PipelineConfig config;
+      const std::string problem = applyPresetFile(resolvePreset(name, presetDirectory()), &config);
+      if (!problem.empty()) return "parameter " + pnh.resolveName("extra_outputs") + ": " + problem;
+      Output output = makeOutput(pnh, name, config);
+      if (!output.pipeline->sharesTableAndVoxels(pipeline())) {
+        return "parameter " + pnh.resolveName("extra_outputs") + ": preset " + name +
+               " fuses or fits the table or voxel grid differently from this nodelet; give it a Preprocess of its own";
+      }
+      outputs_.push_back(std::move(output));
+    }
+    return "";
   }
 
   void onExclude(const geometry_msgs::PointStampedConstPtr& msg) {
@@ -98,28 +143,59 @@ class PreprocessNodelet : public nodelet::Nodelet {
     }
     try {
       // Fusion keeps past clouds in its window, so only without it is the buffer reused.
-      const bool fusing = pipeline_->config().fusion.frames > 1;
+      const bool fusing = pipeline().config().fusion.frames > 1;
       Cloud::Ptr cloud = fusing ? toCloud(*msg) : toCloud(*msg, &input_buffer_);
       trace.step("to_cloud");
       // Depth fusion over the last fusion_frames organized clouds (1 = off).
       if (fusing && cloud->isOrganized()) cloud = fusion_->push(cloud);
-      const PreprocessResult result = pipeline_->preprocess(*cloud, excludedIn(msg->header.frame_id));
-      trace.step("preprocess");
-      sensor_msgs::PointCloud2Ptr out(new sensor_msgs::PointCloud2);
-      pcl::toROSMsg(*result.bag_cloud, *out);
-      out->header = msg->header;
-      // Both carry the input's stamp, so the Grasp nodelet can pair them exactly.
-      table_pub_.publish(boost::make_shared<bag_msgs::PlaneCoefficients>(toMsg(result.table, msg->header)));
-      bag_pub_.publish(out);
-      trace.step("publish");
-      trace.finish(msg->header, "published");
+      const AboveTable stage = pipeline().voxelsAboveTable(*cloud);
+      const std::vector<Eigen::Vector3f> excluded = excludedIn(msg->header.frame_id);
+      const std::string outcome = publishOwn(stage, excluded, msg->header, &trace);
+      for (std::size_t i = 1; i < outputs_.size(); ++i) publishExtra(outputs_[i], stage, excluded, msg->header);
+      if (outputs_.size() > 1) trace.step("extra_outputs");
+      trace.finish(msg->header, outcome);
     } catch (const PerceptionError& e) {
       log_->error(toString(e.code()), std::string(e.what()) + "; nothing published");
       trace.finish(msg->header, toString(e.code()));
     }
   }
 
-  std::unique_ptr<PerceptionPipeline> pipeline_;
+  void publish(const Output& output, const PreprocessResult& result, const std_msgs::Header& header) {
+    sensor_msgs::PointCloud2Ptr out(new sensor_msgs::PointCloud2);
+    pcl::toROSMsg(*result.bag_cloud, *out);
+    out->header = header;
+    // Both carry the input's stamp, so the Grasp nodelet can pair them exactly.
+    output.table_pub.publish(boost::make_shared<bag_msgs::PlaneCoefficients>(toMsg(result.table, header)));
+    output.bag_pub.publish(out);
+  }
+
+  // This nodelet's own output: "published" or the cause (the extra outputs still follow).
+  std::string publishOwn(const AboveTable& stage, const std::vector<Eigen::Vector3f>& excluded,
+                         const std_msgs::Header& header, FrameTrace* trace) {
+    try {
+      const PreprocessResult result = pipeline().nearestCluster(stage, excluded);
+      trace->step("preprocess");
+      publish(outputs_.front(), result, header);
+      trace->step("publish");
+      return "published";
+    } catch (const PerceptionError& e) {
+      log_->error(toString(e.code()), std::string(e.what()) + "; nothing published");
+      return toString(e.code());
+    }
+  }
+
+  // An extra output's failure (its own cluster) leaves the others published.
+  void publishExtra(const Output& output, const AboveTable& stage, const std::vector<Eigen::Vector3f>& excluded,
+                    const std_msgs::Header& header) {
+    try {
+      publish(output, output.pipeline->nearestCluster(stage, excluded), header);
+    } catch (const PerceptionError& e) {
+      log_->error(output.name + ":" + toString(e.code()), std::string(e.what()) + "; nothing published on " +
+                                                             output.name);
+    }
+  }
+
+  std::vector<Output> outputs_;  // this nodelet's own first, then ~extra_outputs
   std::unique_ptr<CauseThrottledLog> log_;
   std::unique_ptr<TemporalFusion> fusion_;
   Cloud::Ptr input_buffer_;  // the last frame's cloud, refilled by the next
@@ -128,7 +204,7 @@ class PreprocessNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::mutex exclude_mutex_;
   std::vector<geometry_msgs::PointStamped> excluded_;
-  ros::Publisher bag_pub_, table_pub_, trace_pub_;
+  ros::Publisher trace_pub_;
 };
 
 }  // namespace bag_perception

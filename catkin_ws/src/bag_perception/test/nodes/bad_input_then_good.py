@@ -122,6 +122,15 @@ class BadInputThenGood(unittest.TestCase):
             self.assertNotEqual(proc.returncode, 0, nodelet)
             self.assertIn("config/no_such_preset.yaml: cannot be read", proc.stdout + proc.stderr, nodelet)
 
+    def test_extra_output_of_another_table_or_fusion_is_refused(self):
+        proc = subprocess.run(
+            ["rosrun", "nodelet", "nodelet", "standalone", "bag_perception/Preprocess", "__name:=bad_extra",
+             "_extra_outputs:=[seal_aware_fused]"],
+            capture_output=True, text=True, timeout=60, env=dict(os.environ))
+        self.assertNotEqual(proc.returncode, 0)
+        self.assertIn("preset seal_aware_fused fuses or fits the table or voxel grid differently",
+                      proc.stdout + proc.stderr)
+
     def _advertised_by(self, name, *params):
         """Topics a standalone Grasp nodelet advertises under its name once it is up."""
         proc = subprocess.Popen(["rosrun", "nodelet", "nodelet", "standalone", "bag_perception/Grasp",
