@@ -3,6 +3,7 @@
 // (~preset and parameters). Logic lives in the core; this converts and publishes.
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
@@ -40,12 +41,15 @@ class PreprocessNodelet : public nodelet::Nodelet {
       NODELET_FATAL_STREAM("refusing to start: " << problem);
       throw std::invalid_argument(problem);
     }
-    outputs_.push_back(makeOutput(pnh, "", config));
-    problem = readExtraOutputs(pnh);
+    std::vector<std::pair<std::string, PipelineConfig>> extra;
+    problem = readExtraOutputs(pnh, PerceptionPipeline(config), &extra);
     if (!problem.empty()) {
       NODELET_FATAL_STREAM("refusing to start: " << problem);
       throw std::invalid_argument(problem);
     }
+    // Advertised only once every output is known to be valid.
+    outputs_.push_back(makeOutput(pnh, "", config));
+    for (const auto& e : extra) outputs_.push_back(makeOutput(pnh, e.first, e.second));
     log_ = std::make_unique<CauseThrottledLog>(getName(), 2.0);
     fusion_ = std::make_unique<TemporalFusion>(pipeline().config().fusion);
     trace_pub_ = nh.advertise<bag_msgs::StageTrace>("perception_trace", 100);
@@ -77,25 +81,32 @@ class PreprocessNodelet : public nodelet::Nodelet {
 
   // ~extra_outputs: presets whose bag cloud comes from this nodelet's table fit and voxel
   // grid of the same frame (they may differ in keep_nearest_fraction and clustering only).
-  std::string readExtraOutputs(ros::NodeHandle& pnh) {
+  // A list, or from the command line (`_extra_outputs:=[a,b]`, which roscpp keeps as text)
+  // the same as a string.
+  static std::string readExtraOutputs(const ros::NodeHandle& pnh, const PerceptionPipeline& own,
+                                      std::vector<std::pair<std::string, PipelineConfig>>* extra) {
+    const std::string param = pnh.resolveName("extra_outputs");
     std::vector<std::string> names;
-    if (!pnh.hasParam("extra_outputs")) return "";
-    if (!pnh.getParam("extra_outputs", names)) {
-      return "parameter " + pnh.resolveName("extra_outputs") + " must be a list of preset names";
+    std::string text;
+    if (pnh.getParam("extra_outputs", text)) {
+      for (char& c : text) c = (c == '[' || c == ']' || c == ',') ? ' ' : c;
+      std::istringstream words(text);
+      for (std::string w; words >> w;) names.push_back(w);
+    } else if (pnh.hasParam("extra_outputs") && !pnh.getParam("extra_outputs", names)) {
+      return "parameter " + param + " must be a list of preset names";
     }
     for (const auto& name : names) {
-      if (name.empty() || name.find('/') != std::string::npos || name.find(".yaml") != std::string::npos) {
-        return "parameter " + pnh.resolveName("extra_outputs") + ": '" + name + "' is not a preset name";
+      if (name.find('/') != std::string::npos || name.find(".yaml") != std::string::npos) {
+        return "parameter " + param + ": '" + name + "' is not a preset name";
       }
       PipelineConfig config;
       const std::string problem = applyPresetFile(resolvePreset(name, presetDirectory()), &config);
-      if (!problem.empty()) return "parameter " + pnh.resolveName("extra_outputs") + ": " + problem;
-      Output output = makeOutput(pnh, name, config);
-      if (!output.pipeline->sharesTableAndVoxels(pipeline())) {
-        return "parameter " + pnh.resolveName("extra_outputs") + ": preset " + name +
+      if (!problem.empty()) return "parameter " + param + ": " + problem;
+      if (!PerceptionPipeline(config).sharesTableAndVoxels(own)) {
+        return "parameter " + param + ": preset " + name +
                " fuses or fits the table or voxel grid differently from this nodelet; give it a Preprocess of its own";
       }
-      outputs_.push_back(std::move(output));
+      extra->emplace_back(name, config);
     }
     return "";
   }
