@@ -43,6 +43,8 @@ class EndToEnd(unittest.TestCase):
                 pose, candidates, latency = answer
                 self.assertEqual(pose.header.frame_id, "base_link")
                 self.assertEqual(candidates.header.frame_id, "base_link")
+                # The controller is given the best candidate's tool pose as perception made it.
+                self.assertEqual(pose.pose, candidates.candidates[0].tool_pose)
                 q = pose.pose.orientation
                 self.assertAlmostEqual(math.sqrt(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2), 1.0, places=5)
                 self.assertGreater(latency, 0.0)

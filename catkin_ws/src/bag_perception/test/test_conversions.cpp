@@ -1,15 +1,20 @@
 // Message validation of the ROS wrapper (checkCloudMessage, checkPlaneMessage, fromMsg,
 // checkBoxesMessage) on hand-built messages: no master, no nodelet. Each malformed case
-// names the problem it must be refused for.
+// names the problem it must be refused for. Then the cloud conversions and the candidates'
+// tool pose (toMsg, approachPose, graspPose).
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <sensor_msgs/PointField.h>
 
+#include "bag_perception/orientation.h"
 #include "bag_perception/ros/conversions.h"
 
 namespace bp = bag_perception;
@@ -288,4 +293,80 @@ TEST(Conversions, ToCloudReusesAnUnsharedBuffer) {
   EXPECT_EQ(held->at(5, 3).z, 3.0f);
   EXPECT_EQ(next->size(), 24u);
   EXPECT_EQ(next->at(5, 3).z, 3.0f);
+}
+
+namespace {
+
+Eigen::Matrix3d rotationOf(const geometry_msgs::Quaternion& q) {
+  return Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
+}
+
+Eigen::Vector3d vec(const geometry_msgs::Point& p) { return {p.x, p.y, p.z}; }
+Eigen::Vector3d vec(const geometry_msgs::Vector3& v) { return {v.x, v.y, v.z}; }
+
+bool samePose(const geometry_msgs::Pose& a, const geometry_msgs::Pose& b) {
+  return a.position.x == b.position.x && a.position.y == b.position.y && a.position.z == b.position.z &&
+         a.orientation.x == b.orientation.x && a.orientation.y == b.orientation.y &&
+         a.orientation.z == b.orientation.z && a.orientation.w == b.orientation.w;
+}
+
+}  // namespace
+
+// Each candidate's tool_pose in the message is approachPose's pose of that candidate under
+// the same transform, and graspPose (what ~grasp_pose publishes) is the first one's with the
+// array's header. The transform turns 0.7 rad about an oblique axis and translates; the
+// normals include the camera y-axis and its opposite (eq. 4-6's two degenerate cases).
+TEST(Conversions, CandidatesCarryTheToolPoseOfApproachPose) {
+  Eigen::Isometry3d target_from_cloud = Eigen::Isometry3d::Identity();
+  target_from_cloud.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, -2.0, 0.5).normalized()).toRotationMatrix();
+  target_from_cloud.translation() = Eigen::Vector3d(0.4, -0.1, 0.9);
+  std_msgs::Header header;
+  header.frame_id = "base_link";
+  header.stamp = ros::Time(5, 6);
+
+  const std::vector<Eigen::Vector3f> normals = {Eigen::Vector3f(0.2f, -0.9f, -0.3f).normalized(),
+                                                Eigen::Vector3f::UnitY(), -Eigen::Vector3f::UnitY(),
+                                                Eigen::Vector3f(0.6f, 0.0f, -0.8f)};
+  std::vector<bp::GraspCandidate> candidates;
+  for (size_t i = 0; i < normals.size(); ++i) {
+    bp::GraspCandidate c;
+    c.position = Eigen::Vector3f(0.05f * i - 0.1f, 0.02f * i, 0.6f + 0.01f * i);
+    c.normal = normals[i];
+    c.score = 0.1f * i;
+    c.neighbours = 30 + static_cast<int>(i);
+    candidates.push_back(c);
+  }
+  const bag_msgs::GraspCandidates msg =
+      bp::toMsg(candidates, bp::Strategy::kNormalError, target_from_cloud, header);
+  ASSERT_EQ(msg.candidates.size(), candidates.size());
+  const Eigen::Matrix3d rotation = target_from_cloud.rotation();
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const bag_msgs::GraspCandidate& m = msg.candidates[i];
+    const geometry_msgs::PoseStamped approach = bp::approachPose(candidates[i], target_from_cloud, header);
+    EXPECT_TRUE(samePose(m.tool_pose, approach.pose)) << i;
+
+    // The pose itself: the transformed point, +z = -normal, x = the bag frame's x, all in
+    // the target frame, and the rotation of approachOrientation in the cloud frame.
+    const Eigen::Matrix3d tool = rotationOf(m.tool_pose.orientation);
+    const Eigen::Matrix3d bag = rotationOf(m.orientation);
+    const Eigen::Vector3d n = vec(m.normal);
+    EXPECT_LT((vec(m.tool_pose.position) - target_from_cloud * candidates[i].position.cast<double>()).norm(), 1e-6)
+        << i;
+    EXPECT_LT((vec(m.tool_pose.position) - vec(m.position)).norm(), 1e-12) << i;
+    EXPECT_LT((n - rotation * normals[i].cast<double>()).norm(), 1e-6) << i;
+    EXPECT_LT((tool.col(2) + n).norm(), 1e-6) << i;
+    EXPECT_LT((tool.col(0) - bag.col(0)).norm(), 1e-6) << i;
+    EXPECT_LT((tool.col(1) - tool.col(2).cross(tool.col(0))).norm(), 1e-6) << i;
+    const Eigen::Matrix3d expected = rotation * bp::approachOrientation(normals[i].cast<double>()).toRotationMatrix();
+    EXPECT_LT((tool - expected).norm(), 1e-6) << i;
+    // Not the cloud-frame pose: the rotation of the transform is applied.
+    EXPECT_GT((tool.col(2) + normals[i].cast<double>()).norm(), 0.1) << i;
+  }
+
+  const geometry_msgs::PoseStamped grasp = bp::graspPose(msg);
+  EXPECT_EQ(grasp.header.frame_id, "base_link");
+  EXPECT_EQ(grasp.header.stamp, ros::Time(5, 6));
+  EXPECT_TRUE(samePose(grasp.pose, bp::approachPose(candidates.front(), target_from_cloud, header).pose));
+  bag_msgs::GraspCandidates empty;
+  EXPECT_THROW(bp::graspPose(empty), std::invalid_argument);
 }

@@ -97,19 +97,10 @@ class StrategyListener:
                     del d[k]
 
 
-def tool_pose_from_candidate(candidate, header):
-    """The controller's pose for a ranked candidate: +z into the surface (-normal), x the
-    bag frame's x (as bag_perception's grasp_pose)."""
-    import numpy as np
-    from scipy.spatial.transform import Rotation
-    q = candidate.orientation
-    bag = Rotation.from_quat([q.x, q.y, q.z, q.w]).as_matrix()
-    x, z = bag[:, 0], -bag[:, 1]
-    tool = Rotation.from_matrix(np.column_stack([x, np.cross(z, x), z])).as_quat()
-    pose = PoseStamped(header=header)
-    pose.pose.position = candidate.position
-    pose.pose.orientation.x, pose.pose.orientation.y, pose.pose.orientation.z, pose.pose.orientation.w = tool
-    return pose
+def ranked_grasps(candidates):
+    """The controller's poses for a ranked GraspCandidates array: each candidate's
+    tool_pose (made by bag_perception's approachPose) with the array's header."""
+    return [PoseStamped(header=candidates.header, pose=c.tool_pose) for c in candidates.candidates]
 
 
 class TrialDriver:
@@ -229,8 +220,7 @@ class TrialDriver:
             pose, cands, latency = answer
             self.verdict_log.clear()
             if attempts > 1 and cands is not None and cands.candidates:
-                grasps = [tool_pose_from_candidate(c, cands.header) for c in cands.candidates]
-                result = self.pick_ranked(grasps=grasps, max_seal_attempts=attempts).result
+                result = self.pick_ranked(grasps=ranked_grasps(cands), max_seal_attempts=attempts).result
             else:
                 result = self.pick(grasp=pose, fallbacks=[]).result
             p, q = pose.pose.position, pose.pose.orientation

@@ -147,6 +147,7 @@ bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, S
     m.normal.z = n.z();
     // The bag frame is computed in the camera frame (eq. 4-6 use the camera y-axis).
     m.orientation = quaternionMsg((rotation * bagFrameOrientation(n_cloud)).normalized());
+    m.tool_pose = approachPose(c, target_from_cloud, target_header).pose;
     m.score = c.score;
     m.neighbours = c.neighbours;
     msg.candidates.push_back(m);
@@ -166,6 +167,14 @@ geometry_msgs::PoseStamped approachPose(const GraspCandidate& candidate,
   pose.pose.position.z = p.z();
   pose.pose.orientation =
       quaternionMsg((rotation * approachOrientation(candidate.normal.cast<double>())).normalized());
+  return pose;
+}
+
+geometry_msgs::PoseStamped graspPose(const bag_msgs::GraspCandidates& candidates) {
+  if (candidates.candidates.empty()) throw std::invalid_argument("graspPose: no candidates");
+  geometry_msgs::PoseStamped pose;
+  pose.header = candidates.header;
+  pose.pose = candidates.candidates.front().tool_pose;
   return pose;
 }
 

@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """rostest node: each Grasp nodelet's pose in base_link equals grasp_cli's camera-frame
-result moved by the static camera TF (1 mm, 0.5 deg)."""
+result moved by the static camera TF (1 mm, 0.5 deg); the pose is the first candidate's
+tool_pose, and every candidate's tool_pose is grasp_cli's approach pose of that candidate
+moved by the TF (+z = -normal, x = the bag frame's x)."""
 import json
 import math
 import subprocess
+import threading
 import unittest
 
 import numpy as np
@@ -40,9 +43,43 @@ def camera_to_base(timeout=20.0):
 
 
 def cli_result(cloud_path, strategy):
-    out = subprocess.run(["rosrun", "bag_perception", "grasp_cli", "--strategy", strategy, cloud_path],
-                         check=True, capture_output=True, text=True).stdout
+    out = subprocess.run(["rosrun", "bag_perception", "grasp_cli", "--strategy", strategy, "--candidates",
+                          cloud_path], check=True, capture_output=True, text=True).stdout
     return json.loads(out)
+
+
+def pose_and_candidates(node, timeout=40.0):
+    """The grasp_pose and candidates a Grasp nodelet published for the same cloud stamp."""
+    poses, arrays, lock = {}, {}, threading.Lock()
+
+    def keep(store):
+        def callback(msg):
+            with lock:
+                store.setdefault(msg.header.stamp, msg)
+        return callback
+
+    subs = [rospy.Subscriber(node + "/grasp_pose", PoseStamped, keep(poses)),
+            rospy.Subscriber(node + "/candidates", GraspCandidates, keep(arrays))]
+    deadline = rospy.Time.now() + rospy.Duration(timeout)
+    try:
+        while not rospy.is_shutdown() and rospy.Time.now() < deadline:
+            with lock:
+                both = sorted(set(poses) & set(arrays))
+                if both:
+                    return poses[both[0]], arrays[both[0]]
+            rospy.sleep(0.05)
+    finally:
+        for sub in subs:
+            sub.unregister()
+    raise AssertionError(f"{node}: no grasp_pose and candidates of one stamp in {timeout:.0f} s")
+
+
+def matrix_of(q):
+    return quat_to_matrix(q.w, q.x, q.y, q.z)
+
+
+def vector_of(v):
+    return np.array([v.x, v.y, v.z])
 
 
 class PoseMatchesCli(unittest.TestCase):
@@ -52,25 +89,35 @@ class PoseMatchesCli(unittest.TestCase):
         rot, trans = camera_to_base()
         for node in nodes:
             with self.subTest(node=node):
-                pose = rospy.wait_for_message(node + "/grasp_pose", PoseStamped, timeout=40.0)
-                candidates = rospy.wait_for_message(node + "/candidates", GraspCandidates, timeout=10.0)
+                pose, candidates = pose_and_candidates(node)
                 self.assertEqual(pose.header.frame_id, "base_link")
+                self.assertEqual(candidates.header.frame_id, "base_link")
                 self.assertEqual(candidates.strategy, STRATEGY_OF[node])
                 self.assertGreater(len(candidates.candidates), 0)
-                cli = cli_result(cloud_path, STRATEGY_OF[node])["grasp"]
-                expected_p = rot @ np.array(cli["position"]) + trans
-                q = cli["approach_quaternion"]
+                cli = cli_result(cloud_path, STRATEGY_OF[node])
+                expected_p = rot @ np.array(cli["grasp"]["position"]) + trans
+                q = cli["grasp"]["approach_quaternion"]
                 expected_r = rot @ quat_to_matrix(q["w"], q["x"], q["y"], q["z"])
-                p = pose.pose.position
-                o = pose.pose.orientation
-                err_mm = 1000.0 * np.linalg.norm(np.array([p.x, p.y, p.z]) - expected_p)
-                err_deg = rotation_angle_deg(quat_to_matrix(o.w, o.x, o.y, o.z), expected_r)
+                err_mm = 1000.0 * np.linalg.norm(vector_of(pose.pose.position) - expected_p)
+                err_deg = rotation_angle_deg(matrix_of(pose.pose.orientation), expected_r)
                 self.assertLess(err_mm, 1.0, f"{node}: position differs by {err_mm:.3f} mm")
                 self.assertLess(err_deg, 0.5, f"{node}: orientation differs by {err_deg:.3f} deg")
-                # The candidate normal, moved to base_link, is the tool's -z axis.
-                n = candidates.candidates[0].normal
-                tool_z = quat_to_matrix(o.w, o.x, o.y, o.z)[:, 2]
-                self.assertAlmostEqual(float(np.dot(tool_z, [n.x, n.y, n.z])), -1.0, places=4)
+                # ~grasp_pose is the best candidate's tool_pose, bit for bit.
+                self.assertEqual(pose.pose, candidates.candidates[0].tool_pose)
+                self.assertEqual(len(candidates.candidates), len(cli["candidates"]))
+                for i, (c, expected) in enumerate(zip(candidates.candidates, cli["candidates"])):
+                    tool, bag = matrix_of(c.tool_pose.orientation), matrix_of(c.orientation)
+                    n = vector_of(c.normal)
+                    np.testing.assert_allclose(vector_of(c.tool_pose.position), vector_of(c.position), atol=1e-9)
+                    np.testing.assert_allclose(tool[:, 2], -n, atol=1e-5, err_msg=f"{node} #{i}: z != -normal")
+                    np.testing.assert_allclose(tool[:, 0], bag[:, 0], atol=1e-5,
+                                               err_msg=f"{node} #{i}: x != the bag frame's x")
+                    q = expected["approach_quaternion"]
+                    err_mm = 1000.0 * np.linalg.norm(vector_of(c.tool_pose.position) -
+                                                     (rot @ np.array(expected["position"]) + trans))
+                    err_deg = rotation_angle_deg(tool, rot @ quat_to_matrix(q["w"], q["x"], q["y"], q["z"]))
+                    self.assertLess(err_mm, 1.0, f"{node} #{i}: tool position differs by {err_mm:.3f} mm")
+                    self.assertLess(err_deg, 0.5, f"{node} #{i}: tool orientation differs by {err_deg:.3f} deg")
 
 
 if __name__ == "__main__":

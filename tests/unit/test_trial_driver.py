@@ -1,0 +1,90 @@
+"""The trial driver's pick requests without a ROS master: with seal feedback it hands the
+controller each ranked candidate's tool_pose as perception sent it; with one attempt the
+strategy's grasp_pose."""
+from types import SimpleNamespace
+
+from bag_msgs.msg import GraspCandidate, GraspCandidates, PickResult
+from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
+
+from bag_experiment.ros_driver import TrialDriver, ranked_grasps
+
+
+def _candidate(x, tool_q):
+    """A candidate whose tool_pose differs from what its bag-frame orientation (identity
+    here) would give by the tool-pose rule (x = (1, 0, 0), z = (0, -1, 0)): a driver
+    that re-derived the pose would not send tool_q."""
+    c = GraspCandidate(position=Point(x, 0.1, 0.02), orientation=Quaternion(0.0, 0.0, 0.0, 1.0))
+    c.normal.y = 1.0
+    c.tool_pose = Pose(position=Point(x, 0.1, 0.02), orientation=Quaternion(*tool_q))
+    return c
+
+
+def _candidates():
+    msg = GraspCandidates(strategy="seal_aware")
+    msg.header.frame_id = "base_link"
+    msg.header.stamp.secs, msg.header.stamp.nsecs = 12, 345
+    msg.candidates = [_candidate(0.5, (1.0, 0.0, 0.0, 0.0)), _candidate(0.6, (0.0, 0.6, 0.0, 0.8))]
+    return msg
+
+
+class _Recorder:
+    def __init__(self, attempts):
+        self.calls, self.attempts = [], attempts
+
+    def __call__(self, **kwargs):
+        self.calls.append(kwargs)
+        return SimpleNamespace(result=PickResult(success=True, attempts=self.attempts, cycle_time=4.0))
+
+
+class _NoVerdicts:
+    def clear(self):
+        pass
+
+    def wait(self, count, timeout=2.0):
+        return []
+
+
+def _driver(methods):
+    driver = TrialDriver.__new__(TrialDriver)
+    driver.methods = methods
+    driver.pick, driver.pick_ranked = _Recorder(1), _Recorder(2)
+    driver.verdict_log = _NoVerdicts()
+    return driver
+
+
+def _grasp_pose(msg):
+    return PoseStamped(header=msg.header, pose=msg.candidates[0].tool_pose)
+
+
+def test_ranked_grasps_are_the_candidates_tool_poses_with_the_header():
+    msg = _candidates()
+    grasps = ranked_grasps(msg)
+    assert [g.header.frame_id for g in grasps] == ["base_link", "base_link"]
+    assert [(g.header.stamp.secs, g.header.stamp.nsecs) for g in grasps] == [(12, 345), (12, 345)]
+    assert [(g.pose.position.x, g.pose.position.y, g.pose.position.z) for g in grasps] == [(0.5, 0.1, 0.02),
+                                                                                           (0.6, 0.1, 0.02)]
+    assert [(g.pose.orientation.x, g.pose.orientation.y, g.pose.orientation.z, g.pose.orientation.w)
+            for g in grasps] == [(1.0, 0.0, 0.0, 0.0), (0.0, 0.6, 0.0, 0.8)]
+
+
+def test_seal_feedback_sends_the_carried_tool_poses_in_rank_order():
+    msg = _candidates()
+    driver = _driver({"seal_aware+feedback": ("seal_aware", 3)})
+    rows = driver.pick_each({"seal_aware": (_grasp_pose(msg), msg, 7.0)}, dict(scene_id="s1"))
+    assert driver.pick.calls == []
+    [call] = driver.pick_ranked.calls
+    assert call["max_seal_attempts"] == 3
+    assert call["grasps"] == ranked_grasps(msg)
+    assert call["grasps"][1].pose.orientation == Quaternion(0.0, 0.6, 0.0, 0.8)
+    [row] = rows
+    assert (row["strategy"], row["success"], row["attempts"], row["x"], row["qx"]) == \
+        ("seal_aware+feedback", True, 2, 0.5, 1.0)
+
+
+def test_one_attempt_picks_the_grasp_pose():
+    msg = _candidates()
+    driver = _driver({"seal_aware": ("seal_aware", 1)})
+    pose = _grasp_pose(msg)
+    driver.pick_each({"seal_aware": (pose, msg, 7.0)}, dict(scene_id="s1"))
+    assert driver.pick_ranked.calls == []
+    assert driver.pick.calls == [dict(grasp=pose, fallbacks=[])]
