@@ -15,10 +15,19 @@ OUT = REPO / "results" / "bench"
 SRC = REPO / "catkin_ws" / "src"
 
 
+def sim_frames():
+    """bag_sim frames of the experiment's scenes for the perception benchmark, written by
+    bag_experiment (perception's benchmark only takes cloud paths); their paths."""
+    listing = subprocess.run([sys.executable, str(SRC / "bag_experiment/scripts/bench_frames"),
+                              "--out", str(OUT / "sim_frames")], check=True, capture_output=True, text=True).stdout
+    return listing.split()
+
+
 def benches():
     yield ("perception: C++ core vs Open3D, per stage",
            [sys.executable, str(SRC / "bag_perception/scripts/bench_perception.py"),
-            "--bench-bin", str(DEVEL / "lib/bag_perception/pipeline_bench"), "--out", str(OUT)])
+            "--bench-bin", str(DEVEL / "lib/bag_perception/pipeline_bench"), "--out", str(OUT),
+            "--clouds", *sim_frames()])
     ik_bench = DEVEL / "lib/ur5_suction_control/ik_bench"
     if ik_bench.exists():
         yield ("ur5_suction_control: IK solve rate and time vs plain KDL",

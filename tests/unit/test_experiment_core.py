@@ -128,3 +128,11 @@ def test_paper_rates_by_size_pool_the_table_as_fig11():
     # YG small: 75, 100, 91.7, 91.6 % of 12 and 80 % of 10 -> 9 + 12 + 11 + 11 + 8 = 51 of 58
     assert paper_rate_by_size("yolo_box", "small") == pytest.approx(100.0 * 51 / 58, abs=0.05)
     assert paper_rate_by_size("ascc", "small") < paper_rate_by_size("ascc", "big")
+
+
+def test_bench_scenes_are_each_size_flat_and_at_the_steepest_tilt():
+    from bag_experiment.bench_frames import BENCH_SCENES, bench_trials
+    trials = bench_trials()
+    assert [t.scene_id for t in trials] == list(BENCH_SCENES)
+    assert [(t.size, t.orientation_deg, t.tilt_deg, t.random) for t in trials] == [
+        ("small", 0.0, 0.0, False), ("small", 0.0, 30.0, False), ("big", 0.0, 0.0, False), ("big", 0.0, 30.0, False)]

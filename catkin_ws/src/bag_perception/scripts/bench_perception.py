@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """make bench, perception part: per-stage median latency of the C++ core and of the same
 pipeline in Open3D, on the real captures at 640x480 (and resampled to 848x480 and
-1280x720) and on bag_sim D435 frames of the experiment's scenes (848x480, and 1280x720),
-both pinned to one core in the same run. Writes results/bench/perception.{json,md}.
+1280x720) and on the organized clouds given with --clouds (make bench: bag_sim D435
+frames, 848x480, named sim_*), both pinned to one core in the same run. Writes
+results/bench/perception.{json,md}.
 """
 import argparse
 import json
@@ -20,33 +21,14 @@ def one_core(cmd):
     return subprocess.run(["taskset", "-c", "0"] + cmd, check=True, capture_output=True, text=True, env=env).stdout
 
 
-# Scenes of `make experiment` (repeat 0): each size flat and at the steepest tilt.
-SIM_SCENES = ("small_o000_t00_s000000", "small_o000_t30_s001200", "big_o000_t00_s010000", "big_o000_t30_s011200")
-
-
-def write_sim_frames(out_dir):
-    """One noisy D435 frame of each SIM_SCENES scene, as organized PCDs in the camera frame."""
-    from bag_experiment.grid import paper_grid, scene_spec
-    from bag_sim.camera import d435, render
-    from bag_sim.io import write_pcd
-    from bag_sim.scene import build_scene
-    cam = d435(848, 480)
-    paths = []
-    for trial in paper_grid(0, 1):
-        if trial.scene_id in SIM_SCENES:
-            frame = render(build_scene(scene_spec(trial)), cam, seed=trial.seed)
-            path = out_dir / f"sim_{trial.scene_id}.pcd"
-            write_pcd(str(path), frame.points, frame.rgb)
-            paths.append(str(path))
-    return paths
-
-
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--data", default=os.environ.get("BAGPICK_REAL_DATA", str(HERE.parents[3] / "../shared/data/real")))
     parser.add_argument("--out", default=str(HERE.parents[3] / "results" / "bench"))
     parser.add_argument("--repeat", type=int, default=15)
     parser.add_argument("--bench-bin", required=True, help="path to pipeline_bench")
+    parser.add_argument("--clouds", nargs="*", default=[], metavar="PCD",
+                        help="further organized clouds in the camera frame, timed beside the captures")
     args = parser.parse_args()
     out = Path(args.out)
     clouds_dir = out / "clouds"
@@ -54,10 +36,10 @@ def main():
     captures = sorted(str(p) for p in Path(args.data).glob("*.pcd"))
     if not captures:
         sys.exit(f"bench_perception: no .pcd captures in {args.data}")
-
-    sim_dir = out / "sim_frames"
-    sim_dir.mkdir(parents=True, exist_ok=True)
-    captures += write_sim_frames(sim_dir)
+    missing = [c for c in args.clouds if not Path(c).is_file()]
+    if missing:
+        sys.exit(f"bench_perception: no such cloud {', '.join(missing)}")
+    captures += args.clouds
     cpp = json.loads(one_core([args.bench_bin, "--repeat", str(args.repeat), "--out-dir", str(clouds_dir)] + captures))
     pcds = sorted({row["pcd"] for row in cpp})
     o3d = json.loads(one_core([sys.executable, str(HERE / "bench_open3d_pipeline.py"), "--repeat", str(args.repeat)] + pcds))
@@ -65,10 +47,10 @@ def main():
 
     lines = ["# Perception benchmark (one core, medians of %d runs)" % args.repeat, "",
              "Preprocessing + normals + scoring per frame, C++ core vs the same pipeline in Open3D/numpy.",
-             "Clouds: the real 640x480 captures and bag_sim D435 frames (`sim_*`, 848x480, of the "
-             "experiment's scenes), and the same clouds nearest-pixel resampled. The C++ strategies "
-             "take turns within each repeat (the ratios between them are measured under the same "
-             "machine state).", "",
+             "Clouds: the real 640x480 captures, the clouds given with `--clouds` (`make bench`: bag_sim "
+             "D435 frames `sim_*`, 848x480, of the experiment's scenes), and the same clouds nearest-pixel "
+             "resampled. The C++ strategies take turns within each repeat (the ratios between them are "
+             "measured under the same machine state).", "",
              "| cloud | resolution | strategy | C++ ms | Open3D ms | ratio | C++ stages (ms) |",
              "|---|---|---|---:|---:|---:|---|"]
     rows, extra, failed = [], [], []
