@@ -1,16 +1,18 @@
 #!/usr/bin/env python3
-"""rostest node: two simulated scenes through the real nodes, every paper strategy."""
+"""rostest node: two simulated scenes through the real nodes, every paper strategy, and
+seal_aware with seal feedback (its ranked candidates' tool poses through pick_ranked)."""
 import json
 import math
 import os
 import threading
 import unittest
 
+import numpy as np
 import rospy
 import rostest
 from bag_msgs.msg import PickResult
 
-from bag_experiment.grid import PAPER_STRATEGIES, Trial
+from bag_experiment.grid import PAPER_METHODS, PAPER_STRATEGIES, Trial
 from bag_experiment.ros_driver import TrialDriver
 from bag_experiment.session import STRATEGY_NODES
 
@@ -18,6 +20,19 @@ from bag_experiment.session import STRATEGY_NODES
 NAMED_CAUSES = {"invalid_input", "outside_workspace", "below_table", "unreachable", "singular", "collision",
                 "discontinuity", "speed_limit", "no_seal", "timeout", "seal_lost", "backend_error", "busy"}
 SCENES = [Trial("small", 0.0, 0.0, False, 424242), Trial("big", 90.0, 20.0, False, 434343)]
+STRATEGIES = PAPER_STRATEGIES + ("seal_aware",)
+METHODS = dict(PAPER_METHODS, **{"seal_aware+feedback": ("seal_aware", 3)})
+
+
+def rotation(q):
+    w, x, y, z = q.w, q.x, q.y, q.z
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def position(p):
+    return np.array([p.x, p.y, p.z])
 
 
 class EndToEnd(unittest.TestCase):
@@ -30,15 +45,25 @@ class EndToEnd(unittest.TestCase):
                 published.append(msg)
 
         rospy.Subscriber("/ur5/pick_result", PickResult, on_result, queue_size=20)
-        driver = TrialDriver({s: STRATEGY_NODES[s] for s in PAPER_STRATEGIES}, pose_timeout=20.0)
+        driver = TrialDriver({s: STRATEGY_NODES[s] for s in STRATEGIES}, METHODS, pose_timeout=20.0)
+        ranked_calls = []
+        pick_ranked = driver.pick_ranked
+
+        def record_ranked(**request):
+            response = pick_ranked(**request)
+            ranked_calls.append((request, response))
+            return response
+
+        driver.pick_ranked = record_ranked
         self.assertTrue(driver.wait_for_subscribers(90.0), "perception/detector never subscribed to the camera")
         rospy.sleep(1.0)
         latencies = {}
         for trial in SCENES:
+            calls_before = len(ranked_calls)
             rows, extra = driver.run_trial(trial)
-            self.assertEqual({r["strategy"] for r in rows}, set(PAPER_STRATEGIES))
+            self.assertEqual({r["strategy"] for r in rows}, set(METHODS))
             for row in rows:
-                answer = extra["answers"][row["strategy"]]
+                answer = extra["answers"][METHODS[row["strategy"]][0]]
                 self.assertIsNotNone(answer, f"{trial.scene_id}: no pose from {row['strategy']}")
                 pose, candidates, latency = answer
                 self.assertEqual(pose.header.frame_id, "base_link")
@@ -54,9 +79,28 @@ class EndToEnd(unittest.TestCase):
                     self.assertGreater(row["cycle_time_s"], 0.0)
                 else:
                     self.assertIn(row["cause"], NAMED_CAUSES, row["detail"])
+            # Seal feedback: the controller got seal_aware's ranked candidates as their
+            # carried tool poses, tried in rank order from the first.
+            self.assertEqual(len(ranked_calls), calls_before + 1, f"{trial.scene_id}: no pick_ranked call")
+            request, response = ranked_calls[-1]
+            _, candidates, _ = extra["answers"]["seal_aware"]
+            self.assertEqual(request["max_seal_attempts"], 3)
+            self.assertEqual([g.pose for g in request["grasps"]], [c.tool_pose for c in candidates.candidates])
+            self.assertGreaterEqual(len(response.attempts), 1, response.result.detail)
+            self.assertEqual([a.grasp_index for a in response.attempts], list(range(len(response.attempts))))
+            for a in response.attempts:
+                c = candidates.candidates[a.grasp_index]
+                self.assertEqual(a.grasp_pose.header.frame_id, "base_link")
+                np.testing.assert_allclose(position(a.grasp_pose.pose.position), position(c.tool_pose.position),
+                                           atol=1e-9)
+                tool = rotation(a.grasp_pose.pose.orientation)
+                np.testing.assert_allclose(tool, rotation(c.tool_pose.orientation), atol=1e-9)
+                np.testing.assert_allclose(tool[:, 2], -position(c.normal), atol=1e-5)  # +z into the surface
+            print(f"{trial.scene_id}: seal feedback over {len(candidates.candidates)} candidates, "
+                  f"{len(response.attempts)} tried, success {response.result.success} {response.result.cause}")
         rospy.sleep(1.0)
         with lock:
-            self.assertGreaterEqual(len(published), len(SCENES) * len(PAPER_STRATEGIES),
+            self.assertGreaterEqual(len(published), len(SCENES) * len(METHODS),
                                     "controller did not publish a pick_result per pick")
         report = os.path.join(os.environ.get("ROS_HOME", "/tmp"), "e2e_latency_ms.json")
         with open(report, "w") as f:
