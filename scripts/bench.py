@@ -19,8 +19,8 @@ def sim_frames():
     """bag_sim frames of the experiment's scenes for the perception benchmark, written by
     bag_experiment (perception's benchmark only takes cloud paths); their paths."""
     listing = subprocess.run([sys.executable, str(SRC / "bag_experiment/scripts/bench_frames"),
-                              "--out", str(OUT / "sim_frames")], check=True, capture_output=True, text=True).stdout
-    return listing.split()
+                              "--out", str(OUT / "sim_frames")], check=True, stdout=subprocess.PIPE, text=True).stdout
+    return listing.splitlines()
 
 
 def benches():
