@@ -1,11 +1,10 @@
 // Message validation of the ROS wrapper (checkCloudMessage, checkPlaneMessage, fromMsg,
 // checkBoxesMessage) on hand-built messages: no master, no nodelet. Each malformed case
 // names the problem it must be refused for. Then the cloud conversions and the candidates'
-// tool pose (toMsg, approachPose, graspPose).
+// tool pose (toMsg, approachPose).
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -313,8 +312,7 @@ bool samePose(const geometry_msgs::Pose& a, const geometry_msgs::Pose& b) {
 }  // namespace
 
 // Each candidate's tool_pose in the message is approachPose's pose of that candidate under
-// the same transform, and graspPose (what ~grasp_pose publishes) is the first one's with the
-// array's header. The transform turns 0.7 rad about an oblique axis and translates; the
+// the same transform (what ~grasp_pose publishes for the best one). The transform turns 0.7 rad about an oblique axis and translates; the
 // normals include the camera y-axis and its opposite (eq. 4-6's two degenerate cases).
 TEST(Conversions, CandidatesCarryTheToolPoseOfApproachPose) {
   Eigen::Isometry3d target_from_cloud = Eigen::Isometry3d::Identity();
@@ -362,11 +360,4 @@ TEST(Conversions, CandidatesCarryTheToolPoseOfApproachPose) {
     // Not the cloud-frame pose: the rotation of the transform is applied.
     EXPECT_GT((tool.col(2) + normals[i].cast<double>()).norm(), 0.1) << i;
   }
-
-  const geometry_msgs::PoseStamped grasp = bp::graspPose(msg);
-  EXPECT_EQ(grasp.header.frame_id, "base_link");
-  EXPECT_EQ(grasp.header.stamp, ros::Time(5, 6));
-  EXPECT_TRUE(samePose(grasp.pose, bp::approachPose(candidates.front(), target_from_cloud, header).pose));
-  bag_msgs::GraspCandidates empty;
-  EXPECT_THROW(bp::graspPose(empty), std::invalid_argument);
 }

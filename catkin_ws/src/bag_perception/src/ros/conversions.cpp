@@ -170,14 +170,6 @@ geometry_msgs::PoseStamped approachPose(const GraspCandidate& candidate,
   return pose;
 }
 
-geometry_msgs::PoseStamped graspPose(const bag_msgs::GraspCandidates& candidates) {
-  if (candidates.candidates.empty()) throw std::invalid_argument("graspPose: no candidates");
-  geometry_msgs::PoseStamped pose;
-  pose.header = candidates.header;
-  pose.pose = candidates.candidates.front().tool_pose;
-  return pose;
-}
-
 void CauseThrottledLog::error(const std::string& cause, const std::string& message) {
   const ros::WallTime now = ros::WallTime::now();
   auto it = last_.find(cause);

@@ -244,9 +244,8 @@ class GraspNodelet : public nodelet::Nodelet {
     }
     std_msgs::Header header = cloud_header;
     header.frame_id = target_frame_;
-    const bag_msgs::GraspCandidates msg = toMsg(candidates, config_.grasp.strategy, target_from_cloud, header);
-    candidates_pub_.publish(msg);
-    pose_pub_.publish(graspPose(msg));
+    candidates_pub_.publish(toMsg(candidates, config_.grasp.strategy, target_from_cloud, header));
+    pose_pub_.publish(approachPose(candidates.front(), target_from_cloud, header));
     return true;
   }
 

@@ -55,14 +55,11 @@ bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, S
 
 // The suction tool's pose for the controller, in the target frame: position on the
 // surface, +z into the surface (-normal), x the bag frame's x (approachOrientation, taken
-// in the cloud frame and rotated). The one place the tool pose of a candidate is made.
+// in the cloud frame and rotated). The one place the tool pose of a candidate is made:
+// `~grasp_pose` (of the best candidate) and every GraspCandidate.tool_pose.
 geometry_msgs::PoseStamped approachPose(const GraspCandidate& candidate,
                                         const Eigen::Isometry3d& target_from_cloud,
                                         const std_msgs::Header& target_header);
-
-// `~grasp_pose`: the best candidate's tool_pose with the array's header. Throws
-// std::invalid_argument on an empty array.
-geometry_msgs::PoseStamped graspPose(const bag_msgs::GraspCandidates& candidates);
 
 // One ROS error line per cause and period, so one bad stream cannot hide another.
 class CauseThrottledLog {
