@@ -147,6 +147,7 @@ bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, S
     m.normal.z = n.z();
     // The bag frame is computed in the camera frame (eq. 4-6 use the camera y-axis).
     m.orientation = quaternionMsg((rotation * bagFrameOrientation(n_cloud)).normalized());
+    m.tool_pose = approachPose(c, target_from_cloud, target_header).pose;
     m.score = c.score;
     m.neighbours = c.neighbours;
     msg.candidates.push_back(m);
