@@ -29,7 +29,17 @@ add_library(bag_perception_core
   src/core/preprocess.cpp
   src/core/normals.cpp
   src/core/strategies.cpp
-  src/core/seal_aware.cpp
+  src/core/seal/seal_aware.cpp
+  src/core/seal/config.cpp
+  src/core/seal/box_prior.cpp
+  src/core/seal/support.cpp
+  src/core/seal/pca.cpp
+  src/core/seal/grid.cpp
+  src/core/seal/cell_neighbours.cpp
+  src/core/seal/rim.cpp
+  src/core/seal/search.cpp
+  src/core/seal/ranking.cpp
+  src/core/seal/explain.cpp
   src/core/fusion.cpp
   src/core/box_grasp.cpp
   src/core/grasp.cpp

@@ -78,7 +78,8 @@ bool sameTableAndVoxels(const PreprocessConfig& a, const PreprocessConfig& b);
 // Building blocks, exposed for tests and for the other strategies.
 // Every stride-th finite point of input; *finite_count = all finite points.
 Cloud::Ptr sampleFinite(const Cloud& input, int stride, int* finite_count);
-// RANSAC plane of the samples, normal toward config.viewpoint; throws kNoPlane.
+// RANSAC plane of the samples, normal toward config.viewpoint, inliers = the samples in
+// its band (splitAtPlane recounts them on a full cloud); throws kNoPlane.
 PlaneModel fitTablePlane(const Cloud::ConstPtr& samples, const PreprocessConfig& config);
 // One pass over the raw input: sets plane->inliers to the points within `band` of it and
 // returns those farther than `band` on the camera's side (NaN points fall out of both).

@@ -74,6 +74,7 @@ PlaneModel fitTablePlane(const Cloud::ConstPtr& samples, const PreprocessConfig&
   const float norm = n.norm();
   plane.normal = n / norm;
   plane.d = coefficients.values[3] / norm;
+  plane.inliers = static_cast<int>(inliers.indices.size());
   // Orient toward the camera so "above the table" is the positive side.
   if (plane.signedDistance(config.viewpoint) < 0.0f) {
     plane.normal = -plane.normal;

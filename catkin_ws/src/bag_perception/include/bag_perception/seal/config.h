@@ -1,0 +1,77 @@
+// seal_aware's parameters (the seal_* entries of parameters.cpp) and their check.
+#pragma once
+
+#include <string>
+
+namespace bag_perception {
+
+struct SealAwareConfig {
+  // Cup rim radius (m): the paper's 50 mm cup.
+  double cup_radius = 0.025;
+  // The footprint (cup_radius + edge_margin) must lie inside the outline and the body.
+  // 0 by default: both distances already run to the centre of the outermost inside cell
+  // (half a cell short), and a rim that leaves the bag loses coverage and planarity; a
+  // 5 mm margin rejected small-bag patches that seal.
+  double edge_margin = 0.0;
+  // Cell edge (m) of the outline grid in the bag's principal plane.
+  double grid_resolution = 0.005;
+  // Body = cells within body_drop (m) of the bag's top (95th height percentile along
+  // the plane normal); the seam flange and ports lie lower (a frozen 500 ml bag's top is
+  // 30-40 mm above its flange). The body's slopes are left to the rim checks.
+  double body_drop = 0.02;
+  // Candidates: the points of every n-th grid cell in both directions (1 = every point;
+  // 2 = a 10 mm lattice at the default 5 mm grid, a quarter of the rim projections).
+  int candidate_stride = 2;
+  // Then every point between the lattice nodes around the best refine_candidates of the
+  // lattice (0 = lattice only): a patch that seals can be narrower than the lattice.
+  int refine_candidates = 8;
+  // Rim projection: angular bins and half width (m) of the rim annulus.
+  int rim_bins = 24;
+  double rim_band = 0.004;
+  // Hard seal limits of a stiff-lipped cup (2.5 mm lip compliance, 5 mm interior
+  // clearance, 10 % perimeter stretch: Dex-Net 3.0 / SuctionNet), less a margin for the
+  // depth noise left after voxel averaging. Deliberately stricter than a bellows cup
+  // needs: a patch that passes these seals on any cup of the kind. Frozen values, tuned on
+  // dev seeds only: fraction of rim bins with a
+  // point, largest rim deviation from the rim plane (per-bin means), highest interior
+  // cell above that plane, largest stretch between neighbouring rim bins, fraction of
+  // empty interior cells (holes).
+  double min_rim_coverage = 0.9;
+  double max_rim_deviation = 0.002;
+  double max_interior_rise = 0.004;
+  double max_perimeter_stretch = 0.08;
+  double max_hole_fraction = 0.2;
+  // Largest angle (rad) between the rim plane's normal and the table normal.
+  double max_approach_angle = 0.70;
+  // Largest angle (rad) between the approach and the support's normal (the removed
+  // support plane, else the bag's principal plane): the push of the cup's spring
+  // tangential to the support slides the bag once tan(angle) exceeds about the bag's
+  // friction on its support (0.1-0.3 for wet frozen PVC, DESIGN.md).
+  double max_support_angle = 0.52;
+  // The approach is the rim plane's normal turned toward the table normal by up to this
+  // (rad): a retractable cup seats within ~20-30 deg of the surface (catalogues), and
+  // 15 deg of turn stretches the rim by 3.5 % (the stretch check sees it).
+  double max_approach_tilt = 0.26;
+  // Moment arm (m) that costs 1 in the hold term (distance from the centre of mass).
+  double moment_arm_scale = 0.06;
+  // Weight of the detector box centre in the centre-of-mass estimate (0..1).
+  double box_centre_weight = 0.5;
+  // A plane holding this fraction of the cluster with the rest on its camera side is a
+  // support (tilting platform) and is removed with what lies within support_clearance.
+  double support_min_fraction = 0.2;
+  double support_clearance = 0.01;
+  double cluster_tolerance = 0.02;
+  // Ranked list: after the best, each next candidate lies at least min_separation (m)
+  // from every one listed before it (then the rest in score order), so that a seal
+  // retry tries another patch of the surface, not the neighbour of the one that failed.
+  double min_separation = 0.015;
+  // Ranking = weight_seal*seal + weight_hold*hold + weight_angle*angle (lower is better).
+  double weight_seal = 1.0;
+  double weight_hold = 1.0;
+  double weight_angle = 0.5;
+};
+
+// Empty string when valid, otherwise a message naming the offending seal_* parameter.
+std::string validate(const SealAwareConfig& config);
+
+}  // namespace bag_perception
