@@ -2,15 +2,19 @@
 // checkBoxesMessage) on hand-built messages: no master, no nodelet. Each malformed case
 // names the problem it must be refused for. Then the cloud conversions and the candidates'
 // tool pose (toMsg, approachPose).
+// And seal_aware's terms: the one field list (forEachSealTerm) against
+// bag_msgs/SealAwareTerms.msg, and toMsg through it.
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <pcl_conversions/pcl_conversions.h>
+#include <ros/message_traits.h>
 #include <sensor_msgs/PointField.h>
 
 #include "bag_perception/orientation.h"
@@ -360,4 +364,65 @@ TEST(Conversions, CandidatesCarryTheToolPoseOfApproachPose) {
     // Not the cloud-frame pose: the rotation of the transform is applied.
     EXPECT_GT((tool.col(2) + normals[i].cast<double>()).norm(), 0.1) << i;
   }
+}
+
+namespace {
+
+// The field names of a message definition, in order (comments, constants and nested
+// definitions left out).
+std::vector<std::string> definitionFields(const std::string& definition) {
+  std::vector<std::string> names;
+  std::istringstream lines(definition);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind("===", 0) == 0) break;  // the definitions of nested messages follow
+    line = line.substr(0, line.find('#'));
+    std::istringstream words(line);
+    std::string type, name;
+    if (!(words >> type >> name) || line.find('=') != std::string::npos) continue;
+    names.push_back(name);
+  }
+  return names;
+}
+
+}  // namespace
+
+TEST(SealTermsMessage, TheTermListIsTheMessagesFieldList) {
+  std::vector<std::string> terms = {"valid", "reasons"};
+  const bp::SealAwareTerms any;
+  bp::forEachSealTerm([&](const char* name, float) { terms.emplace_back(name); }, any);
+  const std::vector<std::string> fields =
+      definitionFields(ros::message_traits::Definition<bag_msgs::SealAwareTerms>::value());
+  EXPECT_EQ(terms, fields);
+}
+
+TEST(SealTermsMessage, ToMsgCopiesEveryTermInOrder) {
+  std::vector<bp::SealAwareTerms> terms(2);
+  float value = 0.25f;
+  for (auto& t : terms) {
+    bp::forEachSealTerm([&](const char*, float& v) { v = (value += 1.0f); }, t);
+  }
+  terms[0].valid = true;
+  terms[0].reasons = "valid: first";
+  terms[1].reasons = "rejected: second";
+  terms[1].rim_rms = std::numeric_limits<float>::infinity();  // a degenerate rim fit
+  std_msgs::Header header;
+  header.frame_id = "base_link";
+  header.stamp = ros::Time(12, 34);
+  const bag_msgs::SealAwareCandidates msg = bp::toMsg(terms, header);
+  EXPECT_EQ(msg.header.frame_id, "base_link");
+  EXPECT_EQ(msg.header.stamp, ros::Time(12, 34));
+  ASSERT_EQ(msg.candidates.size(), 2u);
+  for (std::size_t k = 0; k < terms.size(); ++k) {
+    EXPECT_EQ(msg.candidates[k].valid, terms[k].valid);
+    EXPECT_EQ(msg.candidates[k].reasons, terms[k].reasons);
+    int checked = 0;
+    bp::forEachSealTerm([&](const char* name, double got, float want) {
+      EXPECT_EQ(got, static_cast<double>(want)) << name;
+      ++checked;
+    }, msg.candidates[k], terms[k]);
+    EXPECT_EQ(checked, 15);
+  }
+  EXPECT_EQ(msg.candidates[0].boundary_distance, 1.25);  // the first term of the first candidate
+  EXPECT_TRUE(std::isinf(msg.candidates[1].rim_rms));
 }

@@ -33,24 +33,10 @@ nlohmann::json toJson(const PlaneModel& plane) {
 }
 
 nlohmann::json toJson(const SealAwareTerms& t) {
-  auto finite = [](float v) -> nlohmann::json { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  return {{"valid", t.valid},
-          {"reasons", t.reasons},
-          {"boundary_distance", finite(t.boundary_distance)},
-          {"body_distance", finite(t.body_distance)},
-          {"rim_coverage", finite(t.rim_coverage)},
-          {"rim_rms", finite(t.rim_rms)},
-          {"rim_max_deviation", finite(t.rim_max_deviation)},
-          {"perimeter_stretch", finite(t.perimeter_stretch)},
-          {"support_angle", finite(t.support_angle)},
-          {"hole_fraction", finite(t.hole_fraction)},
-          {"interior_rise", finite(t.interior_rise)},
-          {"approach_angle", finite(t.approach_angle)},
-          {"moment_arm", finite(t.moment_arm)},
-          {"seal_cost", finite(t.seal_cost)},
-          {"hold_cost", finite(t.hold_cost)},
-          {"angle_cost", finite(t.angle_cost)},
-          {"total", finite(t.total)}};
+  nlohmann::json out = {{"valid", t.valid}, {"reasons", t.reasons}};
+  // An infinite term (a degenerate rim fit) is null: JSON has no infinity.
+  forEachSealTerm([&](const char* name, float v) { out[name] = std::isfinite(v) ? nlohmann::json(v) : nullptr; }, t);
+  return out;
 }
 
 nlohmann::json toJson(const StageTimings& timings) {

@@ -155,6 +155,20 @@ bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, S
   return msg;
 }
 
+bag_msgs::SealAwareCandidates toMsg(const std::vector<SealAwareTerms>& terms, const std_msgs::Header& header) {
+  bag_msgs::SealAwareCandidates msg;
+  msg.header = header;
+  msg.candidates.reserve(terms.size());
+  for (const auto& t : terms) {
+    bag_msgs::SealAwareTerms m;
+    m.valid = t.valid;
+    m.reasons = t.reasons;
+    forEachSealTerm([](const char*, double& to, float from) { to = from; }, m, t);
+    msg.candidates.push_back(m);
+  }
+  return msg;
+}
+
 geometry_msgs::PoseStamped approachPose(const GraspCandidate& candidate,
                                         const Eigen::Isometry3d& target_from_cloud,
                                         const std_msgs::Header& target_header) {

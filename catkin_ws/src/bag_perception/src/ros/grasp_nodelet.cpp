@@ -209,31 +209,9 @@ class GraspNodelet : public nodelet::Nodelet {
   }
 
   void publishTerms(const std::vector<SealAwareTerms>& terms, const std_msgs::Header& cloud_header) {
-    bag_msgs::SealAwareCandidates msg;
-    msg.header = cloud_header;
-    msg.header.frame_id = target_frame_;
-    for (const auto& t : terms) {
-      bag_msgs::SealAwareTerms m;
-      m.valid = t.valid;
-      m.reasons = t.reasons;
-      m.boundary_distance = t.boundary_distance;
-      m.body_distance = t.body_distance;
-      m.rim_coverage = t.rim_coverage;
-      m.rim_rms = t.rim_rms;
-      m.rim_max_deviation = t.rim_max_deviation;
-      m.perimeter_stretch = t.perimeter_stretch;
-      m.hole_fraction = t.hole_fraction;
-      m.interior_rise = t.interior_rise;
-      m.approach_angle = t.approach_angle;
-      m.support_angle = t.support_angle;
-      m.moment_arm = t.moment_arm;
-      m.seal_cost = t.seal_cost;
-      m.hold_cost = t.hold_cost;
-      m.angle_cost = t.angle_cost;
-      m.total = t.total;
-      msg.candidates.push_back(m);
-    }
-    seal_pub_.publish(msg);
+    std_msgs::Header header = cloud_header;
+    header.frame_id = target_frame_;
+    seal_pub_.publish(toMsg(terms, header));
   }
 
   // False when nothing was published (no transform).

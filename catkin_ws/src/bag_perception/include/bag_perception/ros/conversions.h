@@ -8,12 +8,14 @@
 #include <bag_msgs/BoundingBoxes.h>
 #include <bag_msgs/GraspCandidates.h>
 #include <bag_msgs/PlaneCoefficients.h>
+#include <bag_msgs/SealAwareCandidates.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <ros/time.h>
 #include <sensor_msgs/PointCloud2.h>
 
 #include "bag_perception/box_grasp.h"
 #include "bag_perception/input_checks.h"
+#include "bag_perception/seal/terms.h"
 #include "bag_perception/strategies.h"
 #include "bag_perception/types.h"
 
@@ -52,6 +54,10 @@ PlaneModel fromMsg(const bag_msgs::PlaneCoefficients& msg);
 bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, Strategy strategy,
                                 const Eigen::Isometry3d& target_from_cloud,
                                 const std_msgs::Header& target_header);
+
+// seal_aware's terms, same order as the candidates they explain; the numeric terms
+// through forEachSealTerm (one list for the message and the JSON report).
+bag_msgs::SealAwareCandidates toMsg(const std::vector<SealAwareTerms>& terms, const std_msgs::Header& header);
 
 // The suction tool's pose for the controller, in the target frame: position on the
 // surface, +z into the surface (-normal), x the bag frame's x (approachOrientation, taken
