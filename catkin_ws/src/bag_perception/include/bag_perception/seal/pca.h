@@ -1,8 +1,9 @@
 // The covariance PCA that seal_aware's grid and cup axes share.
 //
 // Not fitPlanePca (normals.h): that one takes PCL's one-pass covariance and its closed-form
-// 3x3 eigen solver, which round differently; seal_aware's results are defined by this
-// two-pass float covariance and Eigen's SelfAdjointEigenSolver.
+// 3x3 eigen solver, which round differently (as the cup axis it changes 13 of
+// grasp_snapshot's 43 answers, same best positions); seal_aware keeps this two-pass float
+// covariance and Eigen's SelfAdjointEigenSolver.
 #pragma once
 
 #include <vector>
