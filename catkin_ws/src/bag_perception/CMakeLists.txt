@@ -103,7 +103,8 @@ if(CATKIN_ENABLE_TESTING)
     test/test_presets.cpp
     test/test_seal_aware.cpp
     test/test_fusion.cpp
-    test/test_stream.cpp)
+    test/test_stream.cpp
+    test/test_stamp_pairing.cpp)
   target_link_libraries(test_core bag_perception_core)
   target_compile_definitions(test_core PRIVATE
     BAGPICK_DEFAULT_REAL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/real"

@@ -5,9 +5,11 @@ bench: in one run, on the same bag_sim frames (rendered into results/ when missi
   1. one_manager: CloudReplay + Preprocess (keep 0.25, and keep 1.0 as an extra output) + Grasp
      NE/ZE/ASCC/yolo_box/seal_aware + StreamTracer in one nodelet manager pinned to one
      core; the detector as its own process on the other core;
-  2. cross_process: the same, with CloudReplay in its own process (the cloud serialized
+  2. deployed_<method>: each method alone (its Preprocess and Grasp; the detector for
+     yolo_box) in one manager on one core, as a robot runs it;
+  3. cross_process: the same as 1, with CloudReplay in its own process (the cloud serialized
      into the manager, as a camera driver outside it would);
-  3. anchor: table removal + voxel grid + Euclidean clustering as pcl_ros' nodelets
+  4. anchor: table removal + voxel grid + Euclidean clustering as pcl_ros' nodelets
      chained in one manager, and our Preprocess (keep 1.0: the same stages on the same
      points) in one manager, one after the other;
   then pipeline_bench on the same frames (the core alone, one core) for the ratio
@@ -173,11 +175,31 @@ def sample_until(ps, watched, seconds, rss_log=None, published=None):
 
 
 # ---------------------------------------------------------------- configurations
-def perception_nodelets(ps, manager):
-    load(ps, manager, "bag_perception/Preprocess", "preprocess", "_extra_outputs:=[seal_aware]")
-    for label, node, strategy, pre in STRATEGIES:
+def perception_nodelets(ps, manager, only=None):
+    """Every method on one shared Preprocess; or (`only`, a label) that method alone with a
+    Preprocess of its preset, as it is deployed."""
+    chosen = [s for s in STRATEGIES if only in (None, s[0])]
+    if only is None:
+        load(ps, manager, "bag_perception/Preprocess", "preprocess", "_extra_outputs:=[seal_aware]")
+    elif chosen[0][3]:
+        load(ps, manager, "bag_perception/Preprocess", "preprocess", f"_preset:={chosen[0][2]}")
+    for label, node, strategy, pre in chosen:
+        if only is not None and pre:
+            pre = "preprocess"
         remap = [f"preprocess/bag_cloud:=/{pre}/bag_cloud", f"preprocess/table:=/{pre}/table"] if pre else []
         load(ps, manager, "bag_perception/Grasp", node, f"_preset:={strategy}", *remap)
+
+
+def uses_detector(name):
+    return name in ("one_manager", "cross_process", "soak", deployed_name("YG"))
+
+
+def deployed_name(label):
+    return f"deployed_{label}"
+
+
+DEPLOYED = {deployed_name(s[0]): s[0] for s in STRATEGIES}
+CONFIGURATIONS = ("one_manager", *DEPLOYED, "cross_process", "anchor_pcl_ros", "anchor_pcl_classes", "anchor_ours")
 
 
 def camera_tf_args(frames_dir):
@@ -225,7 +247,8 @@ def run_config(name, args, out_dir, frames, warmup, rss_log=None):
             load(ps, "perception_manager", "bag_perception/Preprocess", "preprocess", "_keep_nearest_fraction:=1.0")
         else:
             start_common(ps, report, warmup, args.frames_dir)
-            perception_nodelets(ps, "perception_manager")
+            perception_nodelets(ps, "perception_manager", DEPLOYED.get(name))
+        if uses_detector(name):
             ps.spawn("detector", ["rosrun", "bag_detector_py", "detector_node", "__ns:=bag_detector",
                                   "camera/color/image_raw:=/camera/color/image_raw"], cpu=OTHER_CPU)
             wait_for_subscriber("/camera/color/image_raw", "bag_detector")
@@ -277,9 +300,12 @@ def start_anchor_pcl_ros(ps, report, warmup):
                                    "_filter_limit_min:=0.0", "_filter_limit_max:=10.0"]),
         ("pcl/SACSegmentation", "sac", ["~input:=/pt/output", "_model_type:=0", "_method_type:=0",
                                         "_distance_threshold:=0.01", "_max_iterations:=200"]),
-        # Its exact-time pairing of cloud and inliers needs a queue that outlasts the RANSAC.
+        # SACSegmentation takes its input as pcl::PointCloud, whose stamp is in microseconds:
+        # its inliers lose the stamp's nanoseconds (perception_pcl#115), so ExtractIndices'
+        # default exact-time pairing of cloud and inliers never fires; pcl_ros' own
+        # approximate_sync does. The queue outlasts the RANSAC.
         ("pcl/ExtractIndices", "ei", ["~input:=/pt/output", "~indices:=/sac/inliers", "_negative:=true",
-                                      "_use_indices:=true", "_max_queue_size:=30"]),
+                                      "_use_indices:=true", "_approximate_sync:=true", "_max_queue_size:=30"]),
         ("pcl/VoxelGrid", "vg", ["~input:=/ei/output", "_leaf_size:=0.005", "_filter_field_name:=z",
                                  "_filter_limit_min:=-100.0", "_filter_limit_max:=100.0"]),
         ("pcl/EuclideanClusterExtraction", "ece", ["~input:=/vg/output", "_cluster_tolerance:=0.02",
@@ -330,11 +356,13 @@ def fmt(v, digits=1):
     return "–" if v is None or v != v else f"{v:.{digits}f}"
 
 
-def strategy_rows(summary, core):
+def strategy_rows(summary, core, labels=None):
     rows = []
     stages = summary.get("stages", {})
     settled = summary.get("settled", 0)
     for label, node, strategy, pre in STRATEGIES:
+        if labels is not None and label not in labels:
+            continue
         s = stages.get(f"/{node}")
         if not s:
             rows.append(f"| {label} | 0 | {settled} | – | – | – | – | – |")
@@ -367,6 +395,56 @@ def machine_note():
             f"manager pinned to CPU {MANAGER_CPU}, the detector and a standalone replay to CPU {OTHER_CPU}.")
 
 
+# Frame-to-pose p99 goal per method (ms): one frame at 30 Hz; seal_aware 50.
+P99_GOAL_MS = {"NE": 33.0, "ZE": 33.0, "ASCC": 33.0, "YG": 33.0, "SA": 50.0}
+ZERO_DROP_LABELS = ("NE", "ZE", "ASCC")
+P50_RATIO_GOAL, ANCHOR_RATIO_GOAL = 1.5, 2.0
+
+
+def deployed_section(results, core, head):
+    """Each method alone in a manager on one core (its Preprocess, its Grasp; the detector
+    as its own process for yolo_box): what a robot runs."""
+    lines = ["## One method per manager (as deployed)", "",
+             "Each method alone: CloudReplay + Preprocess (the method's preset) + its Grasp + StreamTracer in one "
+             "manager pinned to one core; yolo_box reads the organized cloud and the detector's boxes (the "
+             "detector as its own process on the other core), so it has no Preprocess.", ""] + head
+    for name, label in DEPLOYED.items():
+        if name in results:
+            lines += strategy_rows(results[name], core, [label])
+    lines += ["", "Process CPU per published frame: " + "; ".join(
+        f"{label}: " + ", ".join(f"{n} {fmt(v)} ms" for n, v in results[name]["process_cpu_ms_per_frame"].items())
+        for name, label in DEPLOYED.items() if name in results), ""]
+    return lines
+
+
+def goal_lines(results, core, chain_ratio):
+    """Each goal of the stream benchmark, met or not, from the deployed runs of this report."""
+    keys = {s[0]: s[2] for s in STRATEGIES}
+    lines = ["## Goals (this run)", "", "| goal | measured | met |", "|---|---|---|"]
+
+    def stage(label):
+        node = next(s[1] for s in STRATEGIES if s[0] == label)
+        return results.get(deployed_name(label), {}).get("stages", {}).get(f"/{node}", {})
+
+    for label in ZERO_DROP_LABELS:
+        st = stage(label)
+        ok = st.get("dropped") == 0 and (st.get("answered_rate_hz") or 0) >= 29.5
+        lines.append(f"| {label}: 30 Hz sustained, zero drops | {fmt(st.get('answered_rate_hz'))} Hz, "
+                     f"{st.get('dropped', '–')} dropped | {'yes' if ok else 'no'} |")
+    for label, goal in P99_GOAL_MS.items():
+        p99 = stage(label).get("latency_ms_p99")
+        lines.append(f"| {label}: frame-to-pose p99 < {goal:.0f} ms | {fmt(p99)} ms | "
+                     f"{'yes' if p99 is not None and p99 < goal else 'no'} |")
+    for label in ("NE", "ZE", "ASCC", "SA"):
+        p50, ref = stage(label).get("latency_ms_p50"), core.get(keys[label], float("nan"))
+        ratio = p50 / ref if p50 and ref == ref else float("nan")
+        lines.append(f"| {label}: p50 ≤ {P50_RATIO_GOAL}× the core time | {fmt(p50)} / {fmt(ref)} ms = "
+                     f"{fmt(ratio, 2)}× | {'yes' if ratio <= P50_RATIO_GOAL else 'no'} |")
+    lines += [f"| end to end ≥ {ANCHOR_RATIO_GOAL:.0f}× faster than the pcl_ros chain (p50) | {fmt(chain_ratio, 2)}× | "
+              f"{'yes' if chain_ratio >= ANCHOR_RATIO_GOAL else 'no'} |", ""]
+    return lines
+
+
 def write_bench_report(out_dir, results, core, args):
     lines = ["# Perception on a 30 Hz stream (`make bench-stream`)", "",
              f"{args.duration:.0f} s at {args.rate:.0f} Hz of {args.width}x{args.height} bag_sim D435 frames "
@@ -388,6 +466,7 @@ def write_bench_report(out_dir, results, core, args):
             for n, v in r["process_cpu_ms_per_frame"].items()), ""]
         lines += ["| stage | answered | dropped | wait p50 | work p50 | latency p50 | p99 | CPU ms | steps p50 (ms) |",
                   "|---|---:|---:|---:|---:|---:|---:|---:|---|"] + stage_rows(r) + [""]
+    lines += deployed_section(results, core, head)
     a, c, o = results["anchor_pcl_ros"], results["anchor_pcl_classes"], results["anchor_ours"]
     ece = a.get("stages", {}).get("/ece/output", {})
     cls = c.get("stages", {}).get("/pcl_reference", {})
@@ -400,6 +479,7 @@ def write_bench_report(out_dir, results, core, args):
                 + ", ".join(f"{k} {fmt(v)}" for k, v in s.get("steps_ms_p50", {}).items()) + " |")
 
     ratio = (cls.get("latency_ms_p50") or float("nan")) / (ours.get("latency_ms_p50") or float("nan"))
+    chain_ratio = (ece.get("latency_ms_p50") or float("nan")) / (ours.get("latency_ms_p50") or float("nan"))
     lines += ["## Anchor: pcl_ros nodelet chain, the same PCL classes in one nodelet, our Preprocess", "",
               "pcl_ros (Debian's 1.7.5 nodelets): PassThrough z (NaN removal) → SACSegmentation plane 10 mm, "
               "200 iterations → ExtractIndices negative → VoxelGrid 5 mm → EuclideanClusterExtraction 20 mm, "
@@ -413,7 +493,8 @@ def write_bench_report(out_dir, results, core, args):
               "|---|---:|---:|---:|---:|---:|---|",
               row("pcl_ros nodelets (end: /ece/output)", a, ece),
               row("PCL classes in one nodelet", c, cls), row("ours (Preprocess, keep 1.0)", o, ours), "",
-              f"p50 ratio PCL classes / ours: **{fmt(ratio, 2)}×**. pcl_ros per tapped stage (output time − stamp):",
+              f"p50 ratio pcl_ros chain / ours: **{fmt(chain_ratio, 2)}×**; PCL classes in one nodelet / ours: "
+              f"**{fmt(ratio, 2)}×**. pcl_ros per tapped stage (output time − stamp):",
               "", "| tap | answered | p50 ms | p99 ms |", "|---|---:|---:|---:|"]
     lines += [f"| `{n}` | {s['answered']} | {fmt(s['latency_ms_p50'])} | {fmt(s['latency_ms_p99'])} |"
               for n, s in sorted(a.get("stages", {}).items())]
@@ -427,6 +508,7 @@ def write_bench_report(out_dir, results, core, args):
               f"| {fmt(conv.get('fromROSMsg_ms'), 2)} ms | {fmt(conv.get('toCloud_ms'), 2)} ms | "
               f"{fmt(conv.get('toCloud_reused_buffer_ms'), 2)} ms | {fmt(conv.get('toCloudRegion_110x110_ms'), 3)} ms |",
               ""]
+    lines += goal_lines(results, core, chain_ratio)
     (out_dir / "stream.md").write_text("\n".join(lines))
     (out_dir / "stream.json").write_text(json.dumps({"results": results, "core_ms": core}, indent=1))
     print("\n".join(lines))
@@ -498,13 +580,13 @@ def main():
     if args.only and previous.exists():  # re-run some configurations into the last report
         old = json.loads(previous.read_text())
         results, core = old["results"], old["core_ms"]
-    for name in args.only or ("one_manager", "cross_process", "anchor_pcl_ros", "anchor_pcl_classes", "anchor_ours"):
+    for name in args.only or CONFIGURATIONS:
         print(f"=== {name}", flush=True)
         results[name] = run_config(name, args, args.out, frames, args.warmup)
     if args.pipeline_bench:
         core = core_times(args, args.out)
         core["conversion"] = conversion_times(args)
-    if len(results) < 5:
+    if any(n not in results for n in CONFIGURATIONS):
         print(json.dumps(results, indent=1))
         return
     write_bench_report(args.out, results, core, args)

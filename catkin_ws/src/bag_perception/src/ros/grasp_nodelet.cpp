@@ -6,13 +6,13 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include <bag_msgs/BoundingBoxes.h>
 #include <bag_msgs/PlaneCoefficients.h>
 #include <bag_msgs/SealAwareCandidates.h>
 #include <message_filters/subscriber.h>
-#include <message_filters/sync_policies/approximate_time.h>
 #include <message_filters/sync_policies/exact_time.h>
 #include <message_filters/synchronizer.h>
 #include <nodelet/nodelet.h>
@@ -27,6 +27,7 @@
 #include "bag_perception/ros/conversions.h"
 #include "bag_perception/ros/ros_parameters.h"
 #include "bag_perception/ros/trace.h"
+#include "bag_perception/stamp_pairing.h"
 
 namespace bag_perception {
 
@@ -36,7 +37,8 @@ class GraspNodelet : public nodelet::Nodelet {
   using Boxes = bag_msgs::BoundingBoxes;
   using Plane = bag_msgs::PlaneCoefficients;
   using CloudPlaneSync = message_filters::Synchronizer<message_filters::sync_policies::ExactTime<Cloud2, Plane>>;
-  using CloudBoxSync = message_filters::Synchronizer<message_filters::sync_policies::ApproximateTime<Cloud2, Boxes>>;
+  using CloudBoxPairer = StampPairer<Cloud2::ConstPtr, Boxes::ConstPtr>;
+  using CloudBoxHandler = void (GraspNodelet::*)(const Cloud2::ConstPtr&, const Boxes::ConstPtr&);
 
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
@@ -59,24 +61,14 @@ class GraspNodelet : public nodelet::Nodelet {
       seal_pub_ = pnh.advertise<bag_msgs::SealAwareCandidates>("seal_terms", 1);
     }
 
-    cloud_sub_.subscribe(nh, pipeline_->readsBagCloud() ? "preprocess/bag_cloud" : "camera/depth/color/points", 2);
     if (!pipeline_->readsBagCloud()) {
-      boxes_sub_.subscribe(nh, "bag_detector/bounding_boxes", 2);
-      box_sync_ = std::make_unique<CloudBoxSync>(
-          message_filters::sync_policies::ApproximateTime<Cloud2, Boxes>(sync_queue_size_), cloud_sub_, boxes_sub_);
-      box_sync_->registerCallback(&GraspNodelet::onCloudAndBoxes, this);
-      NODELET_INFO_STREAM("yolo_box on " << cloud_sub_.getTopic() << " + " << boxes_sub_.getTopic());
+      subscribeCloudAndBoxes(nh, &GraspNodelet::onCloudAndBoxes);
+      NODELET_INFO_STREAM("yolo_box on " << organized_sub_.getTopic() << " + " << boxes_sub_.getTopic());
     } else {
-      if (pipeline_->takesBoxPrior() && use_detector_) {
-        // The box comes with the organized cloud it was seen in; the bag cloud of the same
-        // stamp (Preprocess copies the input header) picks it up from this cache.
-        organized_sub_.subscribe(nh, "camera/depth/color/points", 2);
-        boxes_sub_.subscribe(nh, "bag_detector/bounding_boxes", 2);
-        box_sync_ = std::make_unique<CloudBoxSync>(
-            message_filters::sync_policies::ApproximateTime<Cloud2, Boxes>(sync_queue_size_), organized_sub_,
-            boxes_sub_);
-        box_sync_->registerCallback(&GraspNodelet::onBoxPrior, this);
-      }
+      // The box comes with the organized cloud it was seen in; the bag cloud of the same
+      // stamp (Preprocess copies the input header) picks it up from priors_.
+      if (pipeline_->takesBoxPrior() && use_detector_) subscribeCloudAndBoxes(nh, &GraspNodelet::onBoxPrior);
+      cloud_sub_.subscribe(nh, "preprocess/bag_cloud", 2);
       table_sub_.subscribe(nh, "preprocess/table", 2);
       plane_sync_ = std::make_unique<CloudPlaneSync>(
           message_filters::sync_policies::ExactTime<Cloud2, Plane>(sync_queue_size_), cloud_sub_, table_sub_);
@@ -84,6 +76,29 @@ class GraspNodelet : public nodelet::Nodelet {
       NODELET_INFO_STREAM(toString(strategy) << " on " << cloud_sub_.getTopic() << " + "
                                                            << table_sub_.getTopic());
     }
+  }
+
+  // The organized cloud and the detector's boxes, paired by stamp as they arrive; each
+  // pair goes to `handler`.
+  void subscribeCloudAndBoxes(ros::NodeHandle& nh, CloudBoxHandler handler) {
+    box_pairer_ = std::make_unique<CloudBoxPairer>(static_cast<int64_t>(sync_tolerance_ * 1e9), sync_queue_size_);
+    box_handler_ = handler;
+    organized_sub_ = nh.subscribe<Cloud2>("camera/depth/color/points", 2, [this](const Cloud2::ConstPtr& m) {
+      pairArrival(&CloudBoxPairer::addFirst, m);
+    });
+    boxes_sub_ = nh.subscribe<Boxes>("bag_detector/bounding_boxes", 2, [this](const Boxes::ConstPtr& m) {
+      pairArrival(&CloudBoxPairer::addSecond, m);
+    });
+  }
+
+  template <typename Add, typename Message>
+  void pairArrival(Add add, const Message& message) {
+    std::optional<std::pair<Cloud2::ConstPtr, Boxes::ConstPtr>> pair;
+    {
+      std::lock_guard<std::mutex> lock(pairer_mutex_);
+      pair = ((*box_pairer_).*add)(message->header.stamp.toNSec(), message);
+    }
+    if (pair) (this->*box_handler_)(pair->first, pair->second);
   }
 
   // ~preset first (readParameters), then ~strategy and the other parameters over it.
@@ -103,6 +118,8 @@ class GraspNodelet : public nodelet::Nodelet {
     if (!problem.empty()) return problem;
     pnh.param("sync_queue_size", sync_queue_size_, sync_queue_size_);
     if (sync_queue_size_ < 1) return "parameter " + pnh.resolveName("sync_queue_size") + " must be >= 1";
+    problem = readPositive(pnh, "sync_tolerance", &sync_tolerance_);
+    if (!problem.empty()) return problem;
     pnh.param("use_detector", use_detector_, use_detector_);
     return "";
   }
@@ -236,19 +253,21 @@ class GraspNodelet : public nodelet::Nodelet {
   double tf_timeout_ = 0.1;
   double min_box_probability_ = 0.25;
   int sync_queue_size_ = 10;
+  double sync_tolerance_ = 0.015;  // s; below half a 30 Hz frame period (see stamp_pairing.h)
   bool use_detector_ = false;
   std::mutex prior_mutex_;
   std::deque<std::pair<ros::Time, BoxPrior>> priors_;
-  message_filters::Subscriber<Cloud2> organized_sub_;
+  ros::Subscriber organized_sub_, boxes_sub_;
+  std::mutex pairer_mutex_;
+  std::unique_ptr<CloudBoxPairer> box_pairer_;
+  CloudBoxHandler box_handler_ = nullptr;
   ros::Publisher seal_pub_;
   std::unique_ptr<CauseThrottledLog> log_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   message_filters::Subscriber<Cloud2> cloud_sub_;
   message_filters::Subscriber<Plane> table_sub_;
-  message_filters::Subscriber<Boxes> boxes_sub_;
   std::unique_ptr<CloudPlaneSync> plane_sync_;
-  std::unique_ptr<CloudBoxSync> box_sync_;
   ros::Publisher candidates_pub_, pose_pub_, trace_pub_;
 };
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """rostest node: stands in for the detector and checks the yolo_box Grasp nodelet."""
+import copy
 import json
 import subprocess
 import threading
@@ -17,12 +18,15 @@ from sensor_msgs.msg import PointCloud2
 from pose_matches_cli import camera_to_base, quat_to_matrix, rotation_angle_deg
 
 BOX = (250, 150, 390, 300)
+# The box's stamp after its cloud's: within the nodelet's sync_tolerance (15 ms) or not.
+BOX_DELAY_S = {"near": 0.005, "far": 0.040}
 
 
 class YoloBoxMatchesCli(unittest.TestCase):
     def setUp(self):
         self.mode = "empty"
-        self.poses, self.errors = [], []
+        self.poses, self.errors, self.before_next_cloud = [], [], []
+        self.last_cloud_stamp = None
         self.lock = threading.Lock()
         self.pub = rospy.Publisher("bag_detector/bounding_boxes", BoundingBoxes, queue_size=5)
         rospy.Subscriber("camera/depth/color/points", PointCloud2, self._on_cloud, queue_size=1, buff_size=2**24)
@@ -30,8 +34,12 @@ class YoloBoxMatchesCli(unittest.TestCase):
         rospy.Subscriber("/rosout", Log, self._on_log)
 
     def _on_cloud(self, cloud):
-        msg = BoundingBoxes(header=cloud.header, image_header=cloud.header)
-        if self.mode == "good":
+        with self.lock:
+            self.last_cloud_stamp = cloud.header.stamp
+        header = copy.deepcopy(cloud.header)
+        header.stamp += rospy.Duration(BOX_DELAY_S.get(self.mode, 0.0))  # a colour frame's own stamp
+        msg = BoundingBoxes(header=header, image_header=header)
+        if self.mode in ("good", "near", "far"):
             msg.bounding_boxes = [BoundingBox(0.9, *BOX, 0, "blood_bag"),
                                   BoundingBox(0.3, 0, 0, 40, 40, 0, "blood_bag")]  # weaker box is ignored
         elif self.mode == "outside":
@@ -40,7 +48,9 @@ class YoloBoxMatchesCli(unittest.TestCase):
 
     def _on_pose(self, msg):
         with self.lock:
+            # Answered before the next cloud came: the pair was not held for a later frame.
             self.poses.append((self.mode, msg))
+            self.before_next_cloud.append(msg.header.stamp == self.last_cloud_stamp)
 
     def _on_log(self, msg):
         if msg.level >= Log.ERROR:
@@ -61,6 +71,16 @@ class YoloBoxMatchesCli(unittest.TestCase):
         with self.lock:
             good = [p for mode, p in self.poses if mode == "good"]
         self.assertGreater(len(good), 0, f"no pose for a good box; errors {self.errors}")
+        # A colour frame's stamp is not its cloud's: the pair must still not wait for the next cloud.
+        self._run_mode("near", 3.0)
+        with self.lock:
+            near = [prompt for (mode, _), prompt in zip(self.poses, self.before_next_cloud) if mode == "near"]
+        self.assertGreater(len(near), 0, "a box 5 ms after its cloud was not paired")
+        self.assertGreater(sum(near), len(near) / 2, "poses waited for the next cloud (clouds come every 0.3 s)")
+        self._run_mode("far", 2.0)
+        with self.lock:
+            far = [p for mode, p in self.poses if mode == "far"]
+        self.assertEqual(far, [], "a box 40 ms from every cloud was paired")
 
         cli = json.loads(subprocess.run(
             ["rosrun", "bag_perception", "grasp_cli", "--strategy", "yolo_box", "--box",
