@@ -236,6 +236,8 @@ def run_config(name, args, out_dir, frames, warmup, rss_log=None):
     report.unlink(missing_ok=True)
     replay = [f"_frames_dir:={args.frames_dir}", f"_rate:={args.rate}", f"_max_frames:={frames}",
               "_start_delay:=1.0"]
+    if name.startswith("anchor_"):  # the same frames for all three; pcl_ros' clusters keep the stamp
+        replay.append("_whole_microsecond_stamps:=true")
     try:
         if name == "anchor_pcl_ros":
             start_anchor_pcl_ros(ps, report, warmup)

@@ -158,6 +158,7 @@ class CloudReplayNodelet : public nodelet::Nodelet {
     }
     pnh.param("loop", loop_, loop_);
     pnh.param("max_frames", max_frames_, max_frames_);
+    pnh.param("whole_microsecond_stamps", whole_microsecond_stamps_, whole_microsecond_stamps_);
     if (problem.empty() && max_frames_ < 0) problem = "parameter " + pnh.resolveName("max_frames") + " must be >= 0";
     return problem;
   }
@@ -193,6 +194,9 @@ class CloudReplayNodelet : public nodelet::Nodelet {
     std_msgs::Header header;
     header.seq = seq;
     header.stamp = ros::Time::now();
+    // PCL headers hold microseconds: a pcl_ros nodelet's output keeps the stamp only if it
+    // has no nanoseconds left over.
+    if (whole_microsecond_stamps_) header.stamp.fromNSec(header.stamp.toNSec() / 1000 * 1000);
     header.frame_id = fr->cloud->header.frame_id;
     auto cloud = outgoing(&fr->cloud);
     cloud->header = header;
@@ -223,6 +227,7 @@ class CloudReplayNodelet : public nodelet::Nodelet {
   std::string frames_dir_, bag_path_, frame_id_;
   double rate_ = 30.0, start_delay_ = 1.0;
   bool loop_ = true;
+  bool whole_microsecond_stamps_ = false;
   int max_frames_ = 0;
   std::atomic<bool> stop_{false};
   std::thread thread_;
