@@ -22,6 +22,7 @@ import json
 import os
 import signal
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -329,7 +330,7 @@ def start_anchor_pcl_ros(ps, report, warmup):
 def core_times(args, out_dir):
     """pipeline_bench (the core alone, one core) on the same frames: median ms per
     strategy over the frames (preprocessing + grasp)."""
-    pcds = sorted(str(p) for p in Path(args.frames_dir).glob("*.pcd"))[:4]
+    pcds = sorted(str(p) for p in Path(args.frames_dir).glob("*.pcd"))  # every frame the stream loops
     out = subprocess.run(["nice", "-n", "19", "taskset", "-c", MANAGER_CPU, args.pipeline_bench, "--repeat", "5",
                           *pcds], check=True, capture_output=True, text=True).stdout
     rows = [r for r in json.loads(out) if r.get("resolution") == f"{args.width}x{args.height}"
@@ -340,7 +341,7 @@ def core_times(args, out_dir):
         keep = 1.0 if key == "seal_aware" else 0.25
         vals = sorted(r["total_median_ms"] for r in rows if r["strategy"] == key
                       and abs(r.get("keep_nearest_fraction", 0.25) - keep) < 1e-6)
-        med[key] = vals[len(vals) // 2] if vals else float("nan")
+        med[key] = statistics.median(vals) if vals else float("nan")
     return med
 
 
@@ -501,7 +502,7 @@ def write_bench_report(out_dir, results, core, args):
     lines += [f"| `{n}` | {s['answered']} | {fmt(s['latency_ms_p50'])} | {fmt(s['latency_ms_p99'])} |"
               for n, s in sorted(a.get("stages", {}).items())]
     conv = core.get("conversion", {})
-    lines += ["", "Core reference: `pipeline_bench --repeat 5` on 4 of the same frames, pinned to the manager's "
+    lines += ["", "Core reference: `pipeline_bench --repeat 5` on the same 8 frames, pinned to the manager's "
               "core, in this run (median over the frames of the per-frame medians, preprocessing + grasp): "
               + ", ".join(f"{k} {fmt(v)} ms" for k, v in core.items() if k != "conversion"), "",
               "## Message → core cloud (`conversion_bench`, one frame, median of 31, alternating, this run)", "",

@@ -149,6 +149,7 @@ class GraspNodelet : public nodelet::Nodelet {
       trace.step("to_cloud");
       const GraspResult result = pipeline_->graspBag(cloud, fromMsg(*table_msg), prior);
       trace.step("grasp");
+      trace.coreStages(result.timings);
       const bool sent = publish(result.candidates, cloud_msg->header);
       if (sent && pipeline_->strategy() == Strategy::kSealAware) publishTerms(result.seal_terms, cloud_msg->header);
       trace.step("tf_publish");

@@ -186,6 +186,7 @@ class PreprocessNodelet : public nodelet::Nodelet {
     try {
       const PreprocessResult result = pipeline().nearestCluster(stage, excluded);
       trace->step("preprocess");
+      trace->coreStages(result.timings);
       publish(outputs_.front(), result, header);
       trace->step("publish");
       return "published";

@@ -9,6 +9,8 @@
 #include <ros/publisher.h>
 #include <ros/time.h>
 
+#include "bag_perception/types.h"
+
 namespace bag_perception {
 
 class FrameTrace {
@@ -25,6 +27,14 @@ class FrameTrace {
     msg_->steps.emplace_back(name);
     msg_->step_seconds.push_back((now - last_).toSec());
     last_ = now;
+  }
+  // The core's own stage times inside the step just closed, as `core.<stage>` entries (the
+  // names pipeline_bench reports), so a stream's stages compare with the core's.
+  void coreStages(const StageTimings& timings) {
+    for (const auto& [stage, ms] : timings) {
+      msg_->steps.push_back("core." + stage);
+      msg_->step_seconds.push_back(ms / 1000.0);
+    }
   }
   void finish(const std_msgs::Header& frame_header, const std::string& outcome) {
     if (done_) return;
