@@ -53,7 +53,8 @@ class YOLO:
     stored in the weights file; when given they must agree with it."""
 
     def __init__(self, weights_path, anchors_path=None, classes_path=None, score_threshold=0.3,
-                 nms_threshold=0.45, input_size=None, device="cpu", num_threads=None):
+                 nms_threshold=0.45, input_size=None, device="cpu", num_threads=None,
+                 memory_format=torch.channels_last):
         if not 0.0 <= score_threshold <= 1.0:
             raise ValueError("score_threshold must be in [0, 1], got %r" % score_threshold)
         if not 0.0 < nms_threshold <= 1.0:
@@ -87,7 +88,11 @@ class YOLO:
             raise WeightsError("weights file %s does not fit the network (%s)" % (weights_path, str(e).splitlines()[0]))
         self.model.eval()
         fuse_conv_bn(self.model)  # BN folded into the convs: same output, a few % faster
-        self.model.to(self.device).eval()
+        # Channels-last (NHWC) by default: PyTorch's CPU max-pool and 1x1 convolutions have
+        # vectorized kernels only for it; on one core the net runs in about half the time
+        # (outputs within 1e-5; `bench` times both formats side by side).
+        self.memory_format = memory_format
+        self.model.to(self.device, memory_format=memory_format).eval()
         self.score_threshold = float(score_threshold)
         self.nms_threshold = float(nms_threshold)
         self.last_timing = {"preprocess": 0.0, "network": 0.0, "nms": 0.0}
@@ -111,6 +116,7 @@ class YOLO:
         t0 = time.perf_counter()
         lb, s, pad = letterbox(image, self.input_size)
         x = torch.from_numpy(lb).to(self.device).permute(2, 0, 1).unsqueeze(0).float().div_(255.0)
+        x = x.contiguous(memory_format=self.memory_format)
         t1 = time.perf_counter()
         pred = decode(self.model(x), self.anchors, len(self.class_names))[0]
         if self.device.type == "cuda":

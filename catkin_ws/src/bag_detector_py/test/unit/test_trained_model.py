@@ -3,6 +3,7 @@ import os
 
 import cv2
 import numpy as np
+import torch
 
 from bag_detector_py.metrics import iou_matrix
 from bag_detector_py.voc import parse_voc_xml
@@ -33,3 +34,16 @@ def test_one_bag_and_no_bag():
     iou = iou_matrix([[d[0]["xmin"], d[0]["ymin"], d[0]["xmax"], d[0]["ymax"]]], gt.boxes)[0, 0]
     assert iou >= 0.7, (d, gt.boxes)
     assert y.detect_image(load("no_bag")) == []
+
+
+def test_channels_last_gives_the_nchw_detections():
+    """The deployed channels-last layout (faster CPU kernels) changes no detection."""
+    files = (os.path.join(MD, "bag_yolo.pt"), os.path.join(MD, "bag_anchors.txt"), os.path.join(MD, "bag_classes.txt"))
+    fast = YOLO(*files, score_threshold=0.01, num_threads=1)
+    nchw = YOLO(*files, score_threshold=0.01, num_threads=1, memory_format=torch.contiguous_format)
+    assert fast.memory_format == torch.channels_last
+    for stem in ("one_bag", "no_bag"):
+        a, b = fast.detect_array(load(stem)), nchw.detect_array(load(stem))
+        assert a.shape == b.shape, (stem, a, b)
+        assert a.shape[0] > 0 or stem == "no_bag", a  # the low threshold keeps weak boxes of the bag
+        np.testing.assert_allclose(a, b, atol=1e-3)
