@@ -36,6 +36,7 @@ STRATEGIES = [("NE", "grasp_ne", "normal_error", "preprocess"), ("ZE", "grasp_ze
 SCENES = [(size, tilt, orient) for size in ("small", "big") for tilt in (0, 30) for orient in (0, 90)]
 PCL_ROS_LIBS = ("filters", "segmentation")
 MANAGER_CPU, OTHER_CPU = "1", "0"
+CORE_REPEAT = 15  # pipeline_bench repeats per frame for the core reference
 
 
 # ---------------------------------------------------------------- frames
@@ -331,8 +332,8 @@ def core_times(args, out_dir):
     """pipeline_bench (the core alone, one core) on the same frames: median ms per
     strategy over the frames (preprocessing + grasp)."""
     pcds = sorted(str(p) for p in Path(args.frames_dir).glob("*.pcd"))  # every frame the stream loops
-    out = subprocess.run(["nice", "-n", "19", "taskset", "-c", MANAGER_CPU, args.pipeline_bench, "--repeat", "5",
-                          *pcds], check=True, capture_output=True, text=True).stdout
+    out = subprocess.run(["nice", "-n", "19", "taskset", "-c", MANAGER_CPU, args.pipeline_bench,
+                          "--repeat", str(CORE_REPEAT), *pcds], check=True, capture_output=True, text=True).stdout
     rows = [r for r in json.loads(out) if r.get("resolution") == f"{args.width}x{args.height}"
             and "total_median_ms" in r]
     (out_dir / "stream_core.json").write_text(json.dumps(rows, indent=1))
@@ -414,10 +415,30 @@ def deployed_section(results, core, head):
     for name, label in DEPLOYED.items():
         if name in results:
             lines += strategy_rows(results[name], core, [label])
+    lines += ["", "Where the p50 goes (step p50s of the trace, ms): the message → core cloud conversion, the "
+              "core's own stages as they ran in the stream (`core.*`, the names `pipeline_bench` times), the rest "
+              "(hand-over between the nodelets, TF and publishing):", ""]
+    for name, label in DEPLOYED.items():
+        if name in results:
+            lines.append("- " + latency_split(results[name], label))
     lines += ["", "Process CPU per published frame: " + "; ".join(
         f"{label}: " + ", ".join(f"{n} {fmt(v)} ms" for n, v in results[name]["process_cpu_ms_per_frame"].items())
         for name, label in DEPLOYED.items() if name in results), ""]
     return lines
+
+
+def latency_split(summary, label):
+    """One method's p50 latency split into conversion, core stages and the rest."""
+    stages = summary.get("stages", {})
+    node = next(s[1] for s in STRATEGIES if s[0] == label)
+    own = [stages.get(f"/{node}", {})] + ([stages["/preprocess"]] if "/preprocess" in stages else [])
+    steps = [st.get("steps_ms_p50", {}) for st in own]
+    convert = sum(v for st in steps for k, v in st.items() if k == "to_cloud")
+    core_ms = sum(v for st in steps for k, v in st.items() if k.startswith("core."))
+    total = own[0].get("latency_ms_p50") or float("nan")
+    rest = " (the detector, in its own process)" if label == "YG" else ""
+    return (f"{label}: {fmt(total)} = to_cloud {fmt(convert)} + core stages {fmt(core_ms)} + rest "
+            f"{fmt(total - convert - core_ms)}{rest}")
 
 
 def goal_lines(results, core, chain_ratio):
@@ -502,7 +523,7 @@ def write_bench_report(out_dir, results, core, args):
     lines += [f"| `{n}` | {s['answered']} | {fmt(s['latency_ms_p50'])} | {fmt(s['latency_ms_p99'])} |"
               for n, s in sorted(a.get("stages", {}).items())]
     conv = core.get("conversion", {})
-    lines += ["", "Core reference: `pipeline_bench --repeat 5` on the same 8 frames, pinned to the manager's "
+    lines += ["", f"Core reference: `pipeline_bench --repeat {CORE_REPEAT}` on the same 8 frames, pinned to the manager's "
               "core, in this run (median over the frames of the per-frame medians, preprocessing + grasp): "
               + ", ".join(f"{k} {fmt(v)} ms" for k, v in core.items() if k != "conversion"), "",
               "## Message → core cloud (`conversion_bench`, one frame, median of 31, alternating, this run)", "",

@@ -267,6 +267,42 @@ TEST(Conversions, ToCloudMatchesPclFromRosMsg) {
   }
 }
 
+// A camera's x, y, z, rgb layout (16 bytes, pcl::PointXYZ's) is copied row by row: the
+// same points as pcl::fromROSMsg, the fourth float PCL's 1 (not the colour), padded rows.
+TEST(Conversions, PointXyzLayoutCopiedByRowsMatchesPcl) {
+  sensor_msgs::PointCloud2 msg;
+  msg.width = 6;
+  msg.height = 4;
+  msg.fields = {field("x", 0), field("y", 4), field("z", 8), field("rgb", 12)};
+  msg.point_step = 16;
+  msg.row_step = 16 * 6 + 12;
+  msg.data.assign(static_cast<size_t>(msg.row_step) * msg.height, 0xAB);  // rgb bytes: a NaN pattern
+  for (uint32_t v = 0; v < msg.height; ++v) {
+    for (uint32_t u = 0; u < msg.width; ++u) {
+      const float xyz[3] = {0.1f * u, -0.2f * v, (u + v) % 3 == 0 ? std::numeric_limits<float>::quiet_NaN() : 1.0f + u};
+      std::memcpy(&msg.data[v * msg.row_step + u * msg.point_step], xyz, sizeof(xyz));
+    }
+  }
+  ASSERT_EQ(bp::checkCloudMessage(msg), "");
+  bp::Cloud pcl_cloud;
+  pcl::fromROSMsg(msg, pcl_cloud);
+  bp::Cloud::Ptr reused;
+  for (int pass = 0; pass < 2; ++pass) {  // a fresh and a refilled buffer
+    const bp::Cloud::Ptr ours = bp::toCloud(msg, &reused);
+    ASSERT_EQ(ours->size(), pcl_cloud.size());
+    for (size_t i = 0; i < ours->size(); ++i) {
+      EXPECT_EQ(std::memcmp(&(*ours)[i].x, &pcl_cloud[i].x, 3 * sizeof(float)), 0) << i;
+      EXPECT_EQ((*ours)[i].data[3], 1.0f) << i;
+    }
+  }
+  const bp::Cloud::Ptr part = bp::toCloudRegion(msg, bp::PixelBox{1, 1, 4, 2});
+  for (int v = 0; v < 2; ++v) {
+    for (int u = 0; u < 4; ++u) {
+      EXPECT_EQ(std::memcmp(&part->at(u, v).x, &pcl_cloud.at(u + 1, v + 1).x, 3 * sizeof(float)), 0);
+    }
+  }
+}
+
 TEST(Conversions, ToCloudRegionIsTheCropOfToCloud) {
   sensor_msgs::PointCloud2 msg = goodCloud(7, 5);
   for (size_t i = 0; i < 35; ++i) {

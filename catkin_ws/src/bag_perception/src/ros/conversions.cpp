@@ -1,5 +1,6 @@
 #include "bag_perception/ros/conversions.h"
 
+#include <cstddef>
 #include <cstring>
 #include <stdexcept>
 
@@ -82,9 +83,18 @@ Cloud::Ptr toCloudRegion(const sensor_msgs::PointCloud2& msg, const PixelBox& re
   const uint32_t width = region.xmax - region.xmin + 1, height = region.ymax - region.ymin + 1;
   cloud->points.resize(static_cast<size_t>(width) * height);
   Point* out = cloud->points.data();
+  // A camera's xyz(rgb) layout is pcl::PointXYZ's (x, y, z, one float more): whole rows
+  // are copied at once and the fourth float set back to PCL's 1.
+  const bool same_layout = ox == offsetof(Point, x) && oy == offsetof(Point, y) && oz == offsetof(Point, z) &&
+                           msg.point_step == sizeof(Point);
   for (uint32_t row = region.ymin; row <= static_cast<uint32_t>(region.ymax); ++row) {
     const uint8_t* p = msg.data.data() + static_cast<size_t>(row) * msg.row_step +
                        static_cast<size_t>(region.xmin) * msg.point_step;
+    if (same_layout) {
+      std::memcpy(static_cast<void*>(out), p, static_cast<size_t>(width) * sizeof(Point));
+      for (uint32_t col = 0; col < width; ++col, ++out) out->data[3] = 1.0f;
+      continue;
+    }
     for (uint32_t col = 0; col < width; ++col, p += msg.point_step, ++out) {
       std::memcpy(&out->x, p + ox, sizeof(float));
       std::memcpy(&out->y, p + oy, sizeof(float));
