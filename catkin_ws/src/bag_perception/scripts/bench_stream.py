@@ -417,7 +417,8 @@ def deployed_section(results, core, head):
             lines += strategy_rows(results[name], core, [label])
     lines += ["", "Where the p50 goes (step p50s of the trace, ms): the message → core cloud conversion, the "
               "core's own stages as they ran in the stream (`core.*`, the names `pipeline_bench` times), the rest "
-              "(hand-over between the nodelets, TF and publishing):", ""]
+              "(hand-over between the nodelets, TF and publishing; medians do not add exactly, so the rest can be "
+              "slightly negative):", ""]
     for name, label in DEPLOYED.items():
         if name in results:
             lines.append("- " + latency_split(results[name], label))
