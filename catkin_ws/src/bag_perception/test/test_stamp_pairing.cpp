@@ -31,7 +31,20 @@ TEST(StampPairing, LateBoxFindsItsOwnFrameAmongNewerClouds) {
   const auto pair = pairer.addSecond(kFrame + 2 * kMs, 1);
   ASSERT_TRUE(pair);
   EXPECT_EQ(pair->first, "cloud1");
-  EXPECT_EQ(pairer.heldFirsts(), 3u);
+  EXPECT_EQ(pairer.heldFirsts(), 2u);  // cloud0 is let go: no box for it can still come
+}
+
+TEST(StampPairing, MessagesNoLaterArrivalCanPairAreLetGo) {
+  Pairer pairer(15 * kMs, 10);
+  // The detector skipped frames 0-2: their clouds are let go once the box of frame 3 is in.
+  for (int k = 0; k < 5; ++k) EXPECT_FALSE(pairer.addFirst(k * kFrame, "cloud" + std::to_string(k)));
+  ASSERT_TRUE(pairer.addSecond(3 * kFrame, 3));
+  EXPECT_EQ(pairer.heldFirsts(), 1u);  // cloud4 only
+  // A box whose cloud never came is let go by a newer cloud.
+  EXPECT_FALSE(pairer.addSecond(6 * kFrame, 6));
+  EXPECT_FALSE(pairer.addFirst(7 * kFrame, "cloud7"));
+  EXPECT_EQ(pairer.heldSeconds(), 0u);
+  EXPECT_EQ(pairer.heldFirsts(), 1u);  // cloud7; cloud4 is older than box 6 - tolerance
 }
 
 TEST(StampPairing, BoxBeforeItsCloudIsHeldUntilTheCloudComes) {
@@ -45,13 +58,17 @@ TEST(StampPairing, BoxBeforeItsCloudIsHeldUntilTheCloudComes) {
 }
 
 TEST(StampPairing, OutsideTheToleranceNothingPairs) {
-  Pairer pairer(15 * kMs, 10);
-  EXPECT_FALSE(pairer.addFirst(0, "cloud0"));
-  EXPECT_FALSE(pairer.addSecond(16 * kMs, 1));
-  EXPECT_FALSE(pairer.addSecond(-16 * kMs, 2));
-  EXPECT_EQ(pairer.heldFirsts(), 1u);
-  EXPECT_EQ(pairer.heldSeconds(), 2u);
-  ASSERT_TRUE(pairer.addSecond(15 * kMs, 3));  // the tolerance itself is inside
+  Pairer late(15 * kMs, 10);
+  EXPECT_FALSE(late.addFirst(0, "cloud0"));
+  EXPECT_FALSE(late.addSecond(16 * kMs, 1));  // 16 ms after the cloud
+  Pairer early(15 * kMs, 10);
+  EXPECT_FALSE(early.addFirst(16 * kMs, "cloud1"));
+  EXPECT_FALSE(early.addSecond(0, 1));  // 16 ms before it
+  EXPECT_EQ(early.heldFirsts(), 1u);
+  EXPECT_EQ(early.heldSeconds(), 1u);
+  Pairer edge(15 * kMs, 10);
+  EXPECT_FALSE(edge.addFirst(0, "cloud0"));
+  EXPECT_TRUE(edge.addSecond(15 * kMs, 3));  // the tolerance itself is inside
 }
 
 TEST(StampPairing, NearestHeldMessageWinsAndIsUsedOnce) {

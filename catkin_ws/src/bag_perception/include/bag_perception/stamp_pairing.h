@@ -6,6 +6,11 @@
 // 30 Hz) after the pair is complete. Here the tolerance is kept below half the frame
 // period, so at most one message of the other stream lies within it and the first match
 // found is the nearest: nothing waits.
+//
+// Each stream is taken to arrive in stamp order (a camera's clouds, a detector's boxes):
+// a message of one stream lets go of the other stream's held messages that are older than
+// its stamp minus the tolerance, as none that could pair with them can still come. A
+// stream out of order only loses pairs, never pairs wrongly.
 #pragma once
 
 #include <cstddef>
@@ -30,6 +35,7 @@ class StampPairer {
   // The pair when a held Second lies within the tolerance (it is used up); else holds it.
   std::optional<std::pair<First, Second>> addFirst(int64_t stamp_ns, First first) {
     auto match = take(&seconds_, stamp_ns);
+    dropOlder(&seconds_, stamp_ns);
     if (!match) {
       hold(&firsts_, stamp_ns, std::move(first));
       return std::nullopt;
@@ -39,6 +45,7 @@ class StampPairer {
 
   std::optional<std::pair<First, Second>> addSecond(int64_t stamp_ns, Second second) {
     auto match = take(&firsts_, stamp_ns);
+    dropOlder(&firsts_, stamp_ns);
     if (!match) {
       hold(&seconds_, stamp_ns, std::move(second));
       return std::nullopt;
@@ -57,6 +64,11 @@ class StampPairer {
   void hold(Held<T>* held, int64_t stamp_ns, T value) {
     held->emplace_back(stamp_ns, std::move(value));
     while (held->size() > depth_) held->pop_front();
+  }
+
+  template <typename T>
+  void dropOlder(Held<T>* held, int64_t stamp_ns) {
+    while (!held->empty() && held->front().first < stamp_ns - tolerance_ns_) held->pop_front();
   }
 
   // Removes and returns the held message nearest to stamp_ns within the tolerance.
