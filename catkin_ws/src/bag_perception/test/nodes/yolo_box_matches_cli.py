@@ -27,6 +27,7 @@ class YoloBoxMatchesCli(unittest.TestCase):
         self.mode = "empty"
         self.poses, self.errors, self.before_next_cloud = [], [], []
         self.last_cloud_stamp = None
+        self.mode_of_stamp = {}  # cloud stamp -> the mode its box was sent in
         self.lock = threading.Lock()
         self.pub = rospy.Publisher("bag_detector/bounding_boxes", BoundingBoxes, queue_size=5)
         rospy.Subscriber("camera/depth/color/points", PointCloud2, self._on_cloud, queue_size=1, buff_size=2**24)
@@ -34,22 +35,25 @@ class YoloBoxMatchesCli(unittest.TestCase):
         rospy.Subscriber("/rosout", Log, self._on_log)
 
     def _on_cloud(self, cloud):
+        mode = self.mode
         with self.lock:
             self.last_cloud_stamp = cloud.header.stamp
+            self.mode_of_stamp[cloud.header.stamp] = mode
         header = copy.deepcopy(cloud.header)
-        header.stamp += rospy.Duration(BOX_DELAY_S.get(self.mode, 0.0))  # a colour frame's own stamp
+        header.stamp += rospy.Duration(BOX_DELAY_S.get(mode, 0.0))  # a colour frame's own stamp
         msg = BoundingBoxes(header=header, image_header=header)
-        if self.mode in ("good", "near", "far"):
+        if mode in ("good", "near", "far"):
             msg.bounding_boxes = [BoundingBox(0.9, *BOX, 0, "blood_bag"),
                                   BoundingBox(0.3, 0, 0, 40, 40, 0, "blood_bag")]  # weaker box is ignored
-        elif self.mode == "outside":
+        elif mode == "outside":
             msg.bounding_boxes = [BoundingBox(0.9, 700, 500, 800, 600, 0, "blood_bag")]
         self.pub.publish(msg)
 
     def _on_pose(self, msg):
         with self.lock:
+            # Tagged by the box its cloud was answered with: a pose can arrive after the mode changed.
+            self.poses.append((self.mode_of_stamp.get(msg.header.stamp, "unknown"), msg))
             # Answered before the next cloud came: the pair was not held for a later frame.
-            self.poses.append((self.mode, msg))
             self.before_next_cloud.append(msg.header.stamp == self.last_cloud_stamp)
 
     def _on_log(self, msg):
@@ -76,11 +80,12 @@ class YoloBoxMatchesCli(unittest.TestCase):
         with self.lock:
             near = [prompt for (mode, _), prompt in zip(self.poses, self.before_next_cloud) if mode == "near"]
         self.assertGreater(len(near), 0, "a box 5 ms after its cloud was not paired")
-        self.assertGreater(sum(near), len(near) / 2, "poses waited for the next cloud (clouds come every 0.3 s)")
+        self.assertGreater(sum(near), len(near) / 2,
+                           f"{len(near) - sum(near)} of {len(near)} poses waited for the next cloud (clouds come every 0.3 s)")
         self._run_mode("far", 2.0)
         with self.lock:
             far = [p for mode, p in self.poses if mode == "far"]
-        self.assertEqual(far, [], "a box 40 ms from every cloud was paired")
+        self.assertEqual([p.header.stamp.to_sec() for p in far], [], "a box 40 ms from every cloud was paired")
 
         cli = json.loads(subprocess.run(
             ["rosrun", "bag_perception", "grasp_cli", "--strategy", "yolo_box", "--box",
