@@ -62,3 +62,12 @@ def test_a_missing_run_is_not_met():
     assert verdicts["ZE: frame-to-pose p99 < 33 ms"] == "no"
     assert verdicts["ZE: p50 ≤ 1.5× the core time"] == "no"
     assert verdicts["end to end ≥ 2× faster than the pcl_ros chain (p50)"] == "no"
+
+
+def test_the_paced_core_is_reported_beside_the_back_to_back_reference():
+    bs = _bench_stream()
+    note = bs.paced_core_note({**CORE, "paced": {"normal_error": 14.0, "z_error": 13.5, "ascc": 17.0,
+                                                 "seal_aware": 23.0}})
+    assert "NE 14.0 vs 12.0 ms" in note
+    assert "ASCC 17.0 vs 15.0 ms" in note
+    assert "SA 23.0 vs 20.0 ms" in note

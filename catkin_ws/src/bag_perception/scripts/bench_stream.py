@@ -328,21 +328,38 @@ def start_anchor_pcl_ros(ps, report, warmup):
 
 
 # ---------------------------------------------------------------- core reference
-def core_times(args, out_dir):
-    """pipeline_bench (the core alone, one core) on the same frames: median ms per
-    strategy over the frames (preprocessing + grasp)."""
-    pcds = sorted(str(p) for p in Path(args.frames_dir).glob("*.pcd"))  # every frame the stream loops
+CORE_STRATEGIES = ("normal_error", "z_error", "ascc", "seal_aware")
+
+
+def pipeline_bench_rows(args, *extra):
+    """pipeline_bench pinned to the manager's core on every frame the stream loops: its
+    rows at the stream's resolution."""
+    pcds = sorted(str(p) for p in Path(args.frames_dir).glob("*.pcd"))
     out = subprocess.run(["nice", "-n", "19", "taskset", "-c", MANAGER_CPU, args.pipeline_bench,
-                          "--repeat", str(CORE_REPEAT), *pcds], check=True, capture_output=True, text=True).stdout
-    rows = [r for r in json.loads(out) if r.get("resolution") == f"{args.width}x{args.height}"
+                          "--repeat", str(CORE_REPEAT), *extra, *pcds], check=True, capture_output=True,
+                         text=True).stdout
+    return [r for r in json.loads(out) if r.get("resolution") == f"{args.width}x{args.height}"
             and "total_median_ms" in r]
-    (out_dir / "stream_core.json").write_text(json.dumps(rows, indent=1))
-    med = {}
-    for key in ("normal_error", "z_error", "ascc", "seal_aware"):
-        keep = 1.0 if key == "seal_aware" else 0.25
-        vals = sorted(r["total_median_ms"] for r in rows if r["strategy"] == key
-                      and abs(r.get("keep_nearest_fraction", 0.25) - keep) < 1e-6)
-        med[key] = statistics.median(vals) if vals else float("nan")
+
+
+def median_over_frames(rows, key):
+    """The median over the frames of one strategy's per-frame medians (seal_aware on its
+    own preset, keep 1.0; the others on the paper's, keep 0.25)."""
+    keep = 1.0 if key == "seal_aware" else 0.25
+    vals = [r["total_median_ms"] for r in rows if r["strategy"] == key
+            and abs(r.get("keep_nearest_fraction", 0.25) - keep) < 1e-6]
+    return statistics.median(vals) if vals else float("nan")
+
+
+def core_times(args, out_dir):
+    """The core alone on the same frames and core, median ms per strategy (preprocessing +
+    grasp): back to back (the reference of the goals), and each strategy alone paced at
+    the stream's rate, idle between frames as a deployed nodelet is."""
+    rows = pipeline_bench_rows(args)
+    paced = {key: pipeline_bench_rows(args, "--only", key, "--pace-hz", str(args.rate)) for key in CORE_STRATEGIES}
+    (out_dir / "stream_core.json").write_text(json.dumps({"back_to_back": rows, "paced": paced}, indent=1))
+    med = {key: median_over_frames(rows, key) for key in CORE_STRATEGIES}
+    med["paced"] = {key: median_over_frames(paced[key], key) for key in CORE_STRATEGIES}
     return med
 
 
@@ -422,10 +439,21 @@ def deployed_section(results, core, head):
     for name, label in DEPLOYED.items():
         if name in results:
             lines.append("- " + latency_split(results[name], label))
+    lines += ["", paced_core_note(core), ""] if core.get("paced") else []
     lines += ["", "Process CPU per published frame: " + "; ".join(
         f"{label}: " + ", ".join(f"{n} {fmt(v)} ms" for n, v in results[name]["process_cpu_ms_per_frame"].items())
         for name, label in DEPLOYED.items() if name in results), ""]
     return lines
+
+
+def paced_core_note(core):
+    """The core alone paced at the stream's rate beside back to back: what the core's
+    stages cost when frames come with idle time between them."""
+    keys = {s[2]: s[0] for s in STRATEGIES}
+    pairs = ", ".join(f"{keys[k]} {fmt(core['paced'].get(k))} vs {fmt(core.get(k))} ms" for k in CORE_STRATEGIES)
+    return ("The core alone on the same frames and core, each strategy paced at the stream's rate (`pipeline_bench "
+            "--only S --pace-hz RATE`, idle between frames as in the stream) vs back to back (the goals' reference), "
+            f"medians: {pairs}.")
 
 
 def latency_split(summary, label):
@@ -526,7 +554,7 @@ def write_bench_report(out_dir, results, core, args):
     conv = core.get("conversion", {})
     lines += ["", f"Core reference: `pipeline_bench --repeat {CORE_REPEAT}` on the same 8 frames, pinned to the manager's "
               "core, in this run (median over the frames of the per-frame medians, preprocessing + grasp): "
-              + ", ".join(f"{k} {fmt(v)} ms" for k, v in core.items() if k != "conversion"), "",
+              + ", ".join(f"{k} {fmt(v)} ms" for k, v in core.items() if k not in ("conversion", "paced")), "",
               "## Message → core cloud (`conversion_bench`, one frame, median of 31, alternating, this run)", "",
               "| pcl::fromROSMsg (before) | toCloud (x/y/z from the buffer) | toCloud into a reused buffer "
               "(Preprocess) | 110×110 box window (yolo_box) |", "|---:|---:|---:|---:|",

@@ -2,8 +2,10 @@
 // capture's resolution and nearest-pixel resampled to 848x480 and 1280x720. Writes the
 // resampled clouds (so another implementation can be timed on the same points) and
 // prints one JSON array. The strategies take turns within each repeat, so that the
-// ratios between them are measured under the same machine state.
-//   pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] CLOUD.pcd...
+// ratios between them are measured under the same machine state. --pace-hz starts each
+// run on a period boundary, idle in between, as a camera stream paces a deployed nodelet
+// (back to back by default).
+//   pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] [--pace-hz HZ] CLOUD.pcd...
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -11,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <pcl/io/pcd_io.h>
@@ -70,12 +73,35 @@ void timeOnce(const bp::Cloud::ConstPtr& cloud, StrategyRun* run) {
   run->grasp = bp::toJson(r.grasp.candidates.front());
 }
 
+// Starts each run at the next period boundary when pacing (pace_hz > 0); a run that
+// overran its period starts the next one at once.
+class Pacer {
+ public:
+  explicit Pacer(double pace_hz)
+      : period_(pace_hz > 0.0 ? std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(1.0 / pace_hz))
+                              : std::chrono::steady_clock::duration::zero()),
+        next_(std::chrono::steady_clock::now()) {}
+  void waitForSlot() {
+    if (period_ == std::chrono::steady_clock::duration::zero()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (next_ > now) std::this_thread::sleep_until(next_);
+    next_ = std::max(next_, now) + period_;
+  }
+
+ private:
+  std::chrono::steady_clock::duration period_;
+  std::chrono::steady_clock::time_point next_;
+};
+
 // Every strategy once per repeat, in turn: the strategies see the same machine state
 // (the ratios between them are what the goals compare), not one block each.
-void timeInterleaved(const bp::Cloud::ConstPtr& cloud, int repeat, std::vector<StrategyRun>* runs) {
+void timeInterleaved(const bp::Cloud::ConstPtr& cloud, int repeat, double pace_hz, std::vector<StrategyRun>* runs) {
+  Pacer pacer(pace_hz);
   for (int i = 0; i < repeat; ++i) {
     for (auto& run : *runs) {
       if (!run.error.empty()) continue;
+      pacer.waitForSlot();
       try {
         timeOnce(cloud, &run);
       } catch (const bp::PerceptionError& e) {
@@ -133,6 +159,7 @@ std::vector<StrategyRun> benchRuns(const std::string& only) {
 
 int main(int argc, char** argv) {
   int repeat = 15;
+  double pace_hz = 0.0;
   std::string out_dir, only;  // only: time just this strategy (profiling), no fusion
   std::vector<std::string> paths;
   for (int i = 1; i < argc; ++i) {
@@ -140,10 +167,12 @@ int main(int argc, char** argv) {
     if (arg == "--repeat" && i + 1 < argc) repeat = std::max(1, std::stoi(argv[++i]));
     else if (arg == "--out-dir" && i + 1 < argc) out_dir = argv[++i];
     else if (arg == "--only" && i + 1 < argc) only = argv[++i];
+    else if (arg == "--pace-hz" && i + 1 < argc) pace_hz = std::stod(argv[++i]);
     else paths.push_back(arg);
   }
-  if (paths.empty()) {
-    std::cerr << "usage: pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] CLOUD.pcd..." << std::endl;
+  if (paths.empty() || pace_hz < 0.0) {
+    std::cerr << "usage: pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] [--pace-hz HZ] CLOUD.pcd..."
+              << std::endl;
     return 2;
   }
   nlohmann::json report = nlohmann::json::array();
@@ -166,7 +195,7 @@ int main(int argc, char** argv) {
         pcl::io::savePCDFileBinary(written, *cloud);
       }
       std::vector<StrategyRun> runs = benchRuns(only);
-      timeInterleaved(cloud, repeat, &runs);
+      timeInterleaved(cloud, repeat, pace_hz, &runs);
       for (const auto& run : runs) {
         nlohmann::json row = toRow(run);
         row["cloud"] = stem;
