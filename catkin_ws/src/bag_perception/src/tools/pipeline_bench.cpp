@@ -4,8 +4,9 @@
 // prints one JSON array. The strategies take turns within each repeat, so that the
 // ratios between them are measured under the same machine state. --pace-hz starts each
 // run on a period boundary, idle in between, as a camera stream paces a deployed nodelet
-// (back to back by default).
-//   pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] [--pace-hz HZ] CLOUD.pcd...
+// (back to back by default); --pace-spin waits for the boundary busy instead of asleep,
+// which keeps the core out of its idle states.
+//   pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] [--pace-hz HZ [--pace-spin]] CLOUD.pcd...
 #include <algorithm>
 #include <chrono>
 #include <iostream>
@@ -77,27 +78,31 @@ void timeOnce(const bp::Cloud::ConstPtr& cloud, StrategyRun* run) {
 // overran its period starts the next one at once.
 class Pacer {
  public:
-  explicit Pacer(double pace_hz)
-      : period_(pace_hz > 0.0 ? std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+  Pacer(double pace_hz, bool spin)
+      : spin_(spin),
+        period_(pace_hz > 0.0 ? std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                     std::chrono::duration<double>(1.0 / pace_hz))
                               : std::chrono::steady_clock::duration::zero()),
         next_(std::chrono::steady_clock::now()) {}
   void waitForSlot() {
     if (period_ == std::chrono::steady_clock::duration::zero()) return;
     const auto now = std::chrono::steady_clock::now();
+    while (spin_ && std::chrono::steady_clock::now() < next_) {
+    }
     if (next_ > now) std::this_thread::sleep_until(next_);
     next_ = std::max(next_, now) + period_;
   }
 
  private:
+  bool spin_;
   std::chrono::steady_clock::duration period_;
   std::chrono::steady_clock::time_point next_;
 };
 
 // Every strategy once per repeat, in turn: the strategies see the same machine state
 // (the ratios between them are what the goals compare), not one block each.
-void timeInterleaved(const bp::Cloud::ConstPtr& cloud, int repeat, double pace_hz, std::vector<StrategyRun>* runs) {
-  Pacer pacer(pace_hz);
+void timeInterleaved(const bp::Cloud::ConstPtr& cloud, int repeat, const Pacer& pacing, std::vector<StrategyRun>* runs) {
+  Pacer pacer = pacing;
   for (int i = 0; i < repeat; ++i) {
     for (auto& run : *runs) {
       if (!run.error.empty()) continue;
@@ -160,6 +165,7 @@ std::vector<StrategyRun> benchRuns(const std::string& only) {
 int main(int argc, char** argv) {
   int repeat = 15;
   double pace_hz = 0.0;
+  bool pace_spin = false;
   std::string out_dir, only;  // only: time just this strategy (profiling), no fusion
   std::vector<std::string> paths;
   for (int i = 1; i < argc; ++i) {
@@ -168,10 +174,12 @@ int main(int argc, char** argv) {
     else if (arg == "--out-dir" && i + 1 < argc) out_dir = argv[++i];
     else if (arg == "--only" && i + 1 < argc) only = argv[++i];
     else if (arg == "--pace-hz" && i + 1 < argc) pace_hz = std::stod(argv[++i]);
+    else if (arg == "--pace-spin") pace_spin = true;
     else paths.push_back(arg);
   }
   if (paths.empty() || pace_hz < 0.0) {
-    std::cerr << "usage: pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] [--pace-hz HZ] CLOUD.pcd..."
+    std::cerr << "usage: pipeline_bench [--repeat N] [--out-dir DIR] [--only STRATEGY] [--pace-hz HZ [--pace-spin]] "
+                 "CLOUD.pcd..."
               << std::endl;
     return 2;
   }
@@ -195,7 +203,7 @@ int main(int argc, char** argv) {
         pcl::io::savePCDFileBinary(written, *cloud);
       }
       std::vector<StrategyRun> runs = benchRuns(only);
-      timeInterleaved(cloud, repeat, pace_hz, &runs);
+      timeInterleaved(cloud, repeat, Pacer(pace_hz, pace_spin), &runs);
       for (const auto& run : runs) {
         nlohmann::json row = toRow(run);
         row["cloud"] = stem;
