@@ -9,6 +9,7 @@ import time
 import unittest
 
 import numpy as np
+import rosgraph
 import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped
@@ -132,19 +133,23 @@ class BadInputThenGood(unittest.TestCase):
                       proc.stdout + proc.stderr)
 
     def _advertised_by(self, name, *params):
-        """Topics a standalone Grasp nodelet advertises under its name once it is up."""
+        """Topics a standalone Grasp nodelet advertises under its name once it is up: its
+        inputs are subscribed after every output is advertised, so their subscription
+        marks the end of its start-up."""
         proc = subprocess.Popen(["rosrun", "nodelet", "nodelet", "standalone", "bag_perception/Grasp",
                                  f"__name:={name}", *params],
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=dict(os.environ))
+        master = rosgraph.Master(rospy.get_name())
         try:
             deadline = time.time() + 30.0
             while time.time() < deadline:
-                topics = {t for t, _ in rospy.get_published_topics() if t.startswith(f"/{name}/")}
-                if f"/{name}/candidates" in topics:
-                    return topics
+                published, subscribed, _ = master.getSystemState()
+                inputs = {t for t, nodes in subscribed if f"/{name}" in nodes}
+                if {"/preprocess/bag_cloud", "/preprocess/table"} <= inputs:
+                    return {t for t, _ in published if t.startswith(f"/{name}/")}
                 self.assertIsNone(proc.poll(), f"{name} exited")
                 time.sleep(0.2)
-            self.fail(f"{name} never advertised its candidates")
+            self.fail(f"{name} never subscribed its inputs (start-up not finished)")
         finally:
             proc.terminate()
             proc.wait(timeout=20)
