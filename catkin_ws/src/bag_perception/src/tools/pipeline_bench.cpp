@@ -87,9 +87,12 @@ class Pacer {
   void waitForSlot() {
     if (period_ == std::chrono::steady_clock::duration::zero()) return;
     const auto now = std::chrono::steady_clock::now();
-    while (spin_ && std::chrono::steady_clock::now() < next_) {
+    if (spin_) {
+      while (std::chrono::steady_clock::now() < next_) {
+      }
+    } else {
+      std::this_thread::sleep_until(next_);  // returns at once when the slot has passed
     }
-    if (next_ > now) std::this_thread::sleep_until(next_);
     next_ = std::max(next_, now) + period_;
   }
 
@@ -101,8 +104,7 @@ class Pacer {
 
 // Every strategy once per repeat, in turn: the strategies see the same machine state
 // (the ratios between them are what the goals compare), not one block each.
-void timeInterleaved(const bp::Cloud::ConstPtr& cloud, int repeat, const Pacer& pacing, std::vector<StrategyRun>* runs) {
-  Pacer pacer = pacing;
+void timeInterleaved(const bp::Cloud::ConstPtr& cloud, int repeat, Pacer pacer, std::vector<StrategyRun>* runs) {
   for (int i = 0; i < repeat; ++i) {
     for (auto& run : *runs) {
       if (!run.error.empty()) continue;
