@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from .camera import _GAMMA_LUT
+from .shading import GAMMA_LUT
 from .config import load_physics
 
 SUPERSAMPLE = 4
@@ -49,7 +49,7 @@ def render_target(cam, T_base_target, target, rng, physics=None, noise=True):
     if noise:
         linear = cv2.GaussianBlur(linear, (0, 0), phys["color_blur_sigma"])
         linear = linear + phys["color_noise"] * rng.standard_normal(linear.shape).astype(np.float32)
-    grey = _GAMMA_LUT[np.clip(linear * 4095 + 0.5, 0, 4095).astype(np.int32)]
+    grey = GAMMA_LUT[np.clip(linear * 4095 + 0.5, 0, 4095).astype(np.int32)]
     return np.repeat(grey[:, :, None], 3, axis=2)
 
 
