@@ -8,6 +8,7 @@
   <buildtool_depend>catkin</buildtool_depend>
   <test_depend>rostest</test_depend>
   <test_depend>bag_experiment</test_depend>
+  <test_depend>bagpick_session</test_depend>
   <test_depend>bag_perception</test_depend>
   <test_depend>bag_detector_py</test_depend>
   <test_depend>bag_sim</test_depend>

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
-"""rostest node: two simulated scenes through the real nodes, every paper strategy, and
-seal_aware with seal feedback (its ranked candidates' tool poses through pick_ranked)."""
+"""rostest node: starts the rosrun session of the paper's strategies and seal_aware (as
+bag_experiment's Session expands bagpick_session's description, on the test's master), then
+two simulated scenes through those nodes, every paper strategy, and seal_aware with seal
+feedback (its ranked candidates' tool poses through pick_ranked)."""
 import json
 import math
 import os
@@ -14,7 +16,7 @@ from bag_msgs.msg import PickResult
 
 from bag_experiment.grid import PAPER_METHODS, PAPER_STRATEGIES, Trial
 from bag_experiment.ros_driver import TrialDriver
-from bag_experiment.session import STRATEGY_NODES
+from bag_experiment.session import STRATEGY_NODES, Session
 
 # Causes the controller may name (its README); a result outside this set is a defect.
 NAMED_CAUSES = {"invalid_input", "outside_workspace", "below_table", "unreachable", "singular", "collision",
@@ -35,7 +37,18 @@ def position(p):
     return np.array([p.x, p.y, p.z])
 
 
+TIME_SCALE = 25.0
+
+
 class EndToEnd(unittest.TestCase):
+    def setUp(self):
+        self.session = Session(os.path.join(os.environ.get("ROS_HOME", "/tmp"), "e2e_strategies_logs"),
+                               list(STRATEGIES), TIME_SCALE)
+        self.session.start(own_master=False)
+
+    def tearDown(self):
+        self.session.stop()
+
     def test_every_strategy_picks_through_the_nodes(self):
         published = []
         lock = threading.Lock()
@@ -55,7 +68,8 @@ class EndToEnd(unittest.TestCase):
             return response
 
         driver.pick_ranked = record_ranked
-        self.assertTrue(driver.wait_for_subscribers(90.0), "perception/detector never subscribed to the camera")
+        self.assertTrue(driver.wait_for_subscribers(90.0),
+                        f"perception/detector never subscribed to the camera; dead: {self.session.dead_nodes()}")
         rospy.sleep(1.0)
         latencies = {}
         for trial in SCENES:

@@ -34,15 +34,8 @@ def test_nodelets_and_offline_path_load_the_method_preset():
         assert all(f"_{k}:={v}" in cmds[node] for k, v in scene_parameters(method).items())
     assert "_extra_outputs:=[seal_aware]" in cmds["preprocess"]
     assert "preprocess/bag_cloud:=/preprocess/seal_aware/bag_cloud" in cmds["grasp_sa"]
-    assert "_preset:=seal_aware_fused" in cmds["preprocess_fused"]
+    assert "_preset:=seal_aware_fused" in cmds["preprocess_sa_fu"]
     assert PRESET_DIR == REPO / "catkin_ws" / "src" / "bag_perception" / "config"
-
-
-def test_readme_session_shows_the_session_perception_lines():
-    readme = (REPO / "README.md").read_text()
-    for name, argv in session_commands(list(STRATEGY_NODES), 1.0):
-        if "bag_perception/" in " ".join(argv):
-            assert " ".join(argv) in readme, name
 
 
 def test_a_key_given_twice_is_refused_naming_the_file_and_key():

@@ -16,4 +16,5 @@
   <exec_depend>ur5_suction_control</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>bagpick_session</exec_depend>
 </package>

@@ -8,62 +8,55 @@ import sys
 import time
 from pathlib import Path
 
-from .presets import fusion_frames, scene_parameters
+from bagpick_session.description import expand
 
-STRATEGY_NODES = {"yolo_box": "grasp_yg", "normal_error": "grasp_ne", "z_error": "grasp_ze", "ascc": "grasp_ascc",
-                  "seal_aware": "grasp_sa", "seal_aware_fused": "grasp_sa_fused"}
-# Every method runs on bag_perception's preset of its name (config/<method>.yaml). The paper's
-# share one Preprocess nodelet (the paper's preprocessing), which also gives seal_aware its
-# bag cloud from the same table fit and voxel grid (~extra_outputs); seal_aware_fused fuses
-# frames first, so it has a Preprocess of its own.
-SHARED_PREPROCESS_OUTPUTS = ("seal_aware",)
-OWN_PREPROCESS = {"seal_aware_fused": "preprocess_fused"}
-FUSION_FRAMES = fusion_frames("seal_aware_fused")
+from .grid import BEYOND_METHODS, PAPER_METHODS, SHORT
+from .presets import PRESET_DIR, fusion_frames, load_preset, scene_parameters
+
 # s the controller may wait for the oracle (its service and its answer) per contact; the
 # trial driver's pick deadline must exceed it for every contact a method makes.
 CONTROLLER_ORACLE_TIMEOUT = 30.0
 EXIT_TIMEOUT = 5.0  # s for a node to exit after SIGKILL
+GRASP_NODELET, MANAGER = "bag_perception/Grasp", "perception_manager"
 
 
-def preprocess_node(strategy):
-    """Name of the Preprocess nodelet that feeds `strategy`'s Grasp nodelet."""
-    return OWN_PREPROCESS.get(strategy, "preprocess")
+class PresetMethod:
+    """A method as the session description reads it, made from bag_perception's preset of
+    its perception strategy: a preset that fuses frames reads a Preprocess of its own, the
+    others the shared one (its label: the first method of the grid that runs on it)."""
+
+    def __init__(self, preset):
+        self.name, self.path = preset, PRESET_DIR / f"{preset}.yaml"
+        self.parameters = load_preset(preset)
+        self.fusion_frames = fusion_frames(preset)
+        self.reads = "fused" if self.fusion_frames > 1 else "shared"
+        self.label = next(SHORT[m] for m, (s, _) in {**PAPER_METHODS, **BEYOND_METHODS}.items() if s == preset)
 
 
-def preprocess_topics(strategy):
-    """Namespace of the bag cloud and table `strategy`'s Grasp nodelet reads."""
-    node = preprocess_node(strategy)
-    return f"/{node}/{strategy}" if strategy in SHARED_PREPROCESS_OUTPUTS else f"/{node}"
+def session_nodes(strategies, time_scale):
+    """The session's nodes (bagpick_session's description) for these perception strategies."""
+    return expand([PresetMethod(s) for s in strategies], time_scale=time_scale,
+                  oracle_timeout=CONTROLLER_ORACLE_TIMEOUT, scene_parameters=scene_parameters)
 
 
 def session_commands(strategies, time_scale):
     """(name, argv) of every node, in start order. The same lines are in the README."""
-    extra = [s for s in strategies if s in SHARED_PREPROCESS_OUTPUTS]
-    cmds = [
-        ("oracle", ["rosrun", "bag_sim", "oracle_node"]),
-        ("perception_manager", ["rosrun", "nodelet", "nodelet", "manager", "__name:=perception_manager"]),
-        ("preprocess", ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Preprocess", "perception_manager",
-                        "__name:=preprocess", *([f"_extra_outputs:=[{','.join(extra)}]"] if extra else [])]),
-    ]
-    for strategy in strategies:
-        node = STRATEGY_NODES.get(strategy, f"grasp_{strategy}")
-        if strategy in OWN_PREPROCESS:
-            pre = OWN_PREPROCESS[strategy]
-            cmds.append((pre, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Preprocess", "perception_manager",
-                               f"__name:={pre}", f"_preset:={strategy}"]))
-        topics = preprocess_topics(strategy)
-        remap = [] if topics == "/preprocess" else [f"preprocess/bag_cloud:={topics}/bag_cloud",
-                                                    f"preprocess/table:={topics}/table"]
-        scene = [f"_{k}:={v}" for k, v in scene_parameters(strategy).items()]
-        cmds.append((node, ["rosrun", "nodelet", "nodelet", "load", "bag_perception/Grasp", "perception_manager",
-                            f"__name:={node}", f"_preset:={strategy}", *scene, *remap]))
-    if "yolo_box" in strategies:
-        cmds.append(("detector", ["rosrun", "bag_detector_py", "detector_node", "__ns:=bag_detector",
-                                  "camera/color/image_raw:=/camera/color/image_raw"]))
-    cmds.append(("controller", ["rosrun", "ur5_suction_control", "controller_node", "__ns:=ur5", "_backend:=sim",
-                                f"_time_scale:={time_scale}", "_oracle_service:=/check_grasp",
-                                f"_oracle_timeout:={CONTROLLER_ORACLE_TIMEOUT}"]))
-    return cmds
+    return [(n.name, list(n.argv)) for n in session_nodes(strategies, time_scale)]
+
+
+def grasp_nodes(strategies):
+    """{strategy: the Grasp nodelet that serves it}."""
+    return {m: n.name for n in session_nodes(strategies, 1) if n.nodelet == GRASP_NODELET for m in n.methods}
+
+
+def preprocess_node(strategy):
+    """Name of the Preprocess nodelet that feeds `strategy`'s Grasp nodelet."""
+    return next(n.preprocess for n in session_nodes([strategy], 1) if n.nodelet == GRASP_NODELET)
+
+
+ALL_STRATEGIES = list(dict.fromkeys(s for s, _ in {**PAPER_METHODS, **BEYOND_METHODS}.values()))
+STRATEGY_NODES = grasp_nodes(ALL_STRATEGIES)
+FUSION_FRAMES = fusion_frames("seal_aware_fused")
 
 
 def _reaped(proc):
@@ -130,8 +123,7 @@ class Session:
 
     def nodelets_of(self, manager):
         """Session nodes that load a nodelet into `manager`, in start order."""
-        return [name for name, argv in session_commands(self.strategies, self.time_scale)
-                if argv[:4] == ["rosrun", "nodelet", "nodelet", "load"] and argv[5] == manager]
+        return [n.name for n in session_nodes(self.strategies, self.time_scale) if n.manager == manager]
 
     def restart(self, name, manager_ready=None):
         """Starts session node `name` again with its rosrun line (log appended). A nodelet

@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.10)
+project(bagpick_session)
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
