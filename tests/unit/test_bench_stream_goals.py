@@ -1,16 +1,17 @@
 """make bench-stream's goals table from the deployed runs, without ROS: each goal is met
 exactly when its measured figure is on the right side of its bound."""
-import importlib.util
+import sys
 from pathlib import Path
 
-SCRIPT = Path(__file__).resolve().parents[2] / "catkin_ws/src/bag_perception/scripts/bench_stream.py"
+SCRIPTS = Path(__file__).resolve().parents[2] / "catkin_ws/src/bag_perception/scripts"
 
 
 def _bench_stream():
-    spec = importlib.util.spec_from_file_location("bench_stream", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    """The bench's report module (bench_stream.py's modules lie beside it)."""
+    if str(SCRIPTS) not in sys.path:
+        sys.path.insert(0, str(SCRIPTS))
+    import stream_report
+    return stream_report
 
 
 def _stage(rate, dropped, p50, p99):
@@ -71,3 +72,26 @@ def test_the_paced_core_is_reported_beside_the_back_to_back_reference():
     assert "NE 14.0 vs 12.0 ms" in note
     assert "ASCC 17.0 vs 15.0 ms" in note
     assert "SA 23.0 vs 20.0 ms" in note
+
+
+def test_the_bench_loads_the_session_nodelets_of_each_configuration():
+    _bench_stream()
+    import stream_session as ss
+    shared = {n.name: n.line() for n in ss.perception_nodes()}
+    assert list(shared) == ["preprocess", "grasp_ne", "grasp_ze", "grasp_ascc", "grasp_yg", "grasp_sa"]
+    assert shared["preprocess"].endswith("_extra_outputs:=[seal_aware]")
+    assert shared["grasp_sa"].endswith("preprocess/table:=/preprocess/seal_aware/table")
+    # Deployed: the method alone on a Preprocess of its preset; yolo_box reads the camera's cloud.
+    alone = {n.name: n.line() for n in ss.perception_nodes("SA")}
+    assert alone["preprocess_sa"].endswith("__name:=preprocess_sa _preset:=seal_aware")
+    assert alone["grasp_sa"].endswith("preprocess/bag_cloud:=/preprocess_sa/bag_cloud preprocess/table:=/preprocess_sa/table")
+    assert [n.name for n in ss.perception_nodes("YG")] == ["grasp_yg"]
+    assert ss.detector_node().argv[:3] == ("rosrun", "bag_detector_py", "detector_node")
+
+
+def test_the_latency_split_reads_the_preprocess_the_run_loaded():
+    bs = _bench_stream()
+    summary = {"preprocess_of": {"grasp_ne": "preprocess_ne"},
+               "stages": {"/grasp_ne": {"latency_ms_p50": 20.0, "steps_ms_p50": {"to_cloud": 1.0, "core.score": 4.0}},
+                          "/preprocess_ne": {"steps_ms_p50": {"to_cloud": 2.0, "core.voxel": 8.0}}}}
+    assert bs.latency_split(summary, "NE") == "NE: 20.0 = to_cloud 3.0 + core stages 12.0 + rest 5.0"

@@ -26,6 +26,15 @@
   <depend>libpng-dev</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
+  <!-- scripts/bench_stream.py (make bench-stream, make soak): the session description's
+       nodelet lines, bag_sim's frames, the detector node, pcl_ros' nodelets as the anchor -->
+  <exec_depend>bagpick_session</exec_depend>
+  <exec_depend>bag_sim</exec_depend>
+  <exec_depend>bag_detector_py</exec_depend>
+  <exec_depend>pcl_ros</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>bag_sim</test_depend>
   <test_depend>gtest</test_depend>

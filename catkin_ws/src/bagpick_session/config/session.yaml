@@ -20,7 +20,9 @@
 # priors) after the template's.
 #
 # Conditions: own_preprocess (the unit reads a Preprocess of its own: `reads` is not shared),
-# any_takes_boxes (a method's strategy is one of takes_boxes).
+# any_reads_shared (a unit reads the shared Preprocess), any_takes_boxes (a method's strategy
+# is one of takes_boxes). A strategy of reads_camera_cloud reads the camera's organized cloud
+# and the detector's boxes, no Preprocess.
 #
 # A value "{x}" alone takes x's value (a list stays a list); an empty list drops the key.
 # Session-wide values: {time_scale} {oracle_timeout} (given by the caller) and
@@ -30,6 +32,7 @@
 # that Preprocess named after it (the same table fit and voxel grid, its own selection).
 shared_extra_output_keys: [keep_nearest_fraction]
 takes_boxes: [yolo_box]
+reads_camera_cloud: [yolo_box]
 
 nodes:
   - name: oracle
@@ -38,6 +41,7 @@ nodes:
   - name: perception_manager
     manager: true
   - name: preprocess
+    when: any_reads_shared
     nodelet: bag_perception/Preprocess
     manager: perception_manager
     params: {extra_outputs: "{shared_extra_outputs}"}

@@ -11,7 +11,7 @@ import yaml
 
 DEFAULT_PATH = Path(__file__).resolve().parents[2] / "config" / "session.yaml"
 NODE_KINDS = ("run", "manager", "nodelet")
-CONDITIONS = ("own_preprocess", "any_takes_boxes")
+CONDITIONS = ("own_preprocess", "any_reads_shared", "any_takes_boxes")
 NODE_KEYS = {"name", *NODE_KINDS, "ns", "params", "remaps", "note", "when", "scene_params"}
 SHARED = "shared"
 WHOLE_VALUE = re.compile(r"^\{(\w+)\}$")
@@ -31,7 +31,8 @@ class Node:
     note: str = ""
     nodelet: str = ""   # the nodelet type, for a nodelet
     methods: tuple = ()  # the methods a per-method node serves
-    preprocess: str = ""  # for a per-method node: the Preprocess node its unit reads
+    preprocess: str = ""  # for a per-method node: the Preprocess node of its unit
+    camera_cloud: bool = False  # a per-method node whose unit reads the camera's cloud, no Preprocess
 
     def line(self):
         return " ".join(self.argv)
@@ -48,12 +49,18 @@ class Unit:
     parameters: dict
     methods: list = field(default_factory=list)
     extra_output: bool = False
+    camera_cloud: bool = False  # reads the camera's organized cloud, no Preprocess
 
     @property
     def own_preprocess(self):
-        return self.reads != SHARED
+        return self.reads != SHARED and not self.camera_cloud
+
+    @property
+    def reads_shared(self):
+        return self.reads == SHARED and not self.camera_cloud
 
     def preprocess(self):
+        """The Preprocess node of its session (for a camera-cloud unit, the shared one's name)."""
         return f"preprocess_{self.slug}" if self.own_preprocess else "preprocess"
 
     def inputs(self):
@@ -64,7 +71,7 @@ def load(path=None):
     """The description at `path` (default: this package's config/session.yaml), checked."""
     path = Path(path or DEFAULT_PATH)
     data = yaml.safe_load(path.read_text()) or {}
-    for key in ("nodes", "shared_extra_output_keys", "takes_boxes"):
+    for key in ("nodes", "shared_extra_output_keys", "takes_boxes", "reads_camera_cloud"):
         if key not in data:
             raise DescriptionError(f"{path}: no {key!r}")
     for node in data["nodes"]:
@@ -103,8 +110,9 @@ def perception_units(methods, description):
         if key not in units:
             reads = SHARED if method.reads == SHARED else "own"
             extra = reads == SHARED and any(k in method.parameters for k in description["shared_extra_output_keys"])
+            camera = method.parameters.get("strategy") in description["reads_camera_cloud"]
             units[key] = Unit(method.name, str(method.path), slug(method.label), reads, int(method.fusion_frames),
-                              dict(method.parameters), extra_output=extra)
+                              dict(method.parameters), extra_output=extra and not camera, camera_cloud=camera)
         units[key].methods.append(method.name)
     found = list(units.values())
     clashes = {u.slug for u in found if sum(v.slug == u.slug for v in found) > 1}
@@ -153,13 +161,15 @@ def _build(entry, values, scene, unit=None):
         if target != prefix + source:
             argv.append(f"{source}:={target}")
     return Node(name, tuple(argv), manager, entry.get("note", ""), sub(entry.get("nodelet", "")),
-                tuple(unit.methods) if unit else (), unit.preprocess() if unit else "")
+                tuple(unit.methods) if unit else (), unit.preprocess() if unit else "", bool(unit and unit.camera_cloud))
 
 
-def _wanted(entry, unit, methods, description):
+def _wanted(entry, unit, units, methods, description):
     when = entry.get("when")
     if when == "own_preprocess":
         return unit is not None and unit.own_preprocess
+    if when == "any_reads_shared":
+        return any(u.reads_shared for u in units)
     if when == "any_takes_boxes":
         return any(m.parameters.get("strategy") in description["takes_boxes"] for m in methods)
     return True
@@ -176,7 +186,7 @@ def expand(methods, time_scale=1, oracle_timeout=30.0, scene_parameters=None, de
     nodes = []
     for node in description["nodes"]:
         if "per_method" not in node:
-            if _wanted(node, None, methods, description):
+            if _wanted(node, None, units, methods, description):
                 nodes.append(_build(node, values, {}))
             continue
         for unit in units:
@@ -184,7 +194,7 @@ def expand(methods, time_scale=1, oracle_timeout=30.0, scene_parameters=None, de
                                preprocess=unit.preprocess(), inputs=unit.inputs())
             scene = dict(scene_parameters(unit.name)) if scene_parameters else {}
             nodes += [_build(e, unit_values, scene, unit) for e in node["per_method"]
-                      if _wanted(e, unit, methods, description)]
+                      if _wanted(e, unit, units, methods, description)]
     names = [n.name for n in nodes]
     if len(set(names)) != len(names):
         raise DescriptionError(f"session nodes named twice: {sorted({n for n in names if names.count(n) > 1})}")

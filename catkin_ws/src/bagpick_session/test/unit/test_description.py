@@ -81,6 +81,13 @@ def test_a_method_added_from_a_file_joins_the_session(tmp_path):
     assert [n.manager for n in expand([NE, added]) if n.name.startswith("grasp_")] == ["perception_manager"] * 2
 
 
+def test_a_method_on_the_camera_cloud_needs_no_preprocess():
+    assert [n.name for n in expand([YG])] == ["oracle", "perception_manager", "grasp_yg", "detector", "controller"]
+    alone = method("yolo_box", "YG", "yolo_box", reads="own")
+    assert "preprocess_yg" not in lines([alone]) and "preprocess" in lines([alone, NE])
+    assert lines([YG, NE])["grasp_yg"].endswith("__name:=grasp_yg _preset:=yolo_box")
+
+
 def test_the_nodelets_of_a_manager_name_it():
     nodes = expand([NE, SA])
     assert [n.name for n in nodes if n.manager == "perception_manager"] == ["preprocess", "grasp_ne", "grasp_sa"]
