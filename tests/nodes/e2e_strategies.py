@@ -13,14 +13,14 @@ import numpy as np
 import rospy
 import rostest
 from bag_msgs.msg import PickResult
+from bag_sim import causes
 
 from bag_experiment.grid import PAPER_METHODS, PAPER_STRATEGIES, Trial
 from bag_experiment.ros_driver import TrialDriver
 from bag_experiment.session import STRATEGY_NODES, Session
 
-# Causes the controller may name (its README); a result outside this set is a defect.
-NAMED_CAUSES = {"invalid_input", "outside_workspace", "below_table", "unreachable", "singular", "collision",
-                "discontinuity", "speed_limit", "no_seal", "timeout", "seal_lost", "backend_error", "busy"}
+# A failed pick names a cause of bag_msgs/PickCause; "unknown" (a name not listed) is a defect.
+NAMED_CAUSES = set(causes.CODES) - {""}
 SCENES = [Trial("small", 0.0, 0.0, False, 424242), Trial("big", 90.0, 20.0, False, 434343)]
 STRATEGIES = PAPER_STRATEGIES + ("seal_aware",)
 METHODS = dict(PAPER_METHODS, **{"seal_aware+feedback": ("seal_aware", 3)})

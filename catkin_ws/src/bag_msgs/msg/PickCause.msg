@@ -2,7 +2,8 @@
 # carried beside each code, and written to the experiment's trials.csv) is its constant in
 # lower case; NONE ("") means success. ur5_suction_control generates its C++ name table
 # from this file at build time and bag_sim.causes reads these constants in Python, so a
-# cause is added here and nowhere else. Codes are stable: append, never renumber.
+# cause is added here and nowhere else (a list of causes elsewhere names these constants).
+# Codes are stable: append, never renumber; each feature has its range (the comments below).
 uint8 NONE = 0
 # the controller (ur5_suction_control): input, planning and safety checks
 uint8 INVALID_INPUT = 1
@@ -61,5 +62,13 @@ uint8 TILT_LIMIT = 52
 # perception: a strategy that predicts the seal (seal_aware) found no candidate it predicts
 # will seal, so it published no grasp pose (bag_perception's Grasp nodelet, grasp_cli)
 uint8 NO_SEALABLE_PATCH = 70
+# the experiment (bag_experiment): a trial that ended without a pick (no pose, or the pick
+# call itself failed), and the session node whose death explains it (the fault run)
+uint8 NO_GRASP = 80
+uint8 PERCEPTION_DOWN = 81
+uint8 DETECTOR_DOWN = 82
+uint8 ORACLE_DOWN = 83
+uint8 ORACLE_UNKNOWN = 84
+uint8 PICK_CALL_FAILED = 85
 # a name that is not in this list
 uint8 UNKNOWN = 255

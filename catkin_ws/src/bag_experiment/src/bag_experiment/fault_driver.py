@@ -10,6 +10,7 @@ from urllib.parse import urlparse
 import rosgraph
 import rospy
 
+from .causes import ORACLE_UNKNOWN, PICK_CALL_FAILED
 from .faults import EXPLAINABLE, name_cause, required_nodes
 from .ros_driver import BoundedProxy, CallTimeout, TrialDriver  # noqa: F401 (BoundedProxy: callers import it here)
 
@@ -123,14 +124,14 @@ class FaultTolerantDriver(TrialDriver):
             if self.before_pick is not None:
                 self.before_pick(len(rows))
             if answers.get(strategy) is not None and self._oracle_unknown is not None and not self._oracle_back():
-                rows.append(self._failed_row(row_base, method, "oracle_unknown",
+                rows.append(self._failed_row(row_base, method, ORACLE_UNKNOWN,
                                              f"the oracle did not learn scene {self._oracle_unknown} in "
                                              f"{self.oracle_wait:g} s; no pick"))
             else:
                 try:
                     rows += super().pick_each(answers, row_base, only=method)
                 except rospy.ServiceException as e:  # CallTimeout included
-                    rows.append(self._failed_row(row_base, method, "pick_call_failed", f"{type(e).__name__}: {e}"))
+                    rows.append(self._failed_row(row_base, method, PICK_CALL_FAILED, f"{type(e).__name__}: {e}"))
             rows[-1]["t_end_s"] = self.now()
             if not rows[-1]["success"] and rows[-1]["cause"] in EXPLAINABLE:
                 self._dead |= self.health.down()  # now, while the node that failed it may still be down

@@ -7,18 +7,21 @@ from collections import Counter
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from .causes import (BACKEND_ERROR, DETECTOR_DOWN, NO_GRASP, ORACLE_DOWN, ORACLE_TIMEOUT, ORACLE_UNKNOWN,
+                     PERCEPTION_DOWN, PICK_CALL_FAILED)
 from .report import FIELDS, write_trials
 from .session import STRATEGY_NODES, preprocess_node
 
 # Session entries (session.py names) a fault run kills, and the cause a trial gets when
 # it failed while that node was down.
-FAULT_CAUSES = {"perception_manager": "perception_down", "detector": "detector_down", "oracle": "oracle_down"}
+FAULT_CAUSES = {"perception_manager": PERCEPTION_DOWN, "detector": DETECTOR_DOWN, "oracle": ORACLE_DOWN}
 FAULT_NODES = tuple(FAULT_CAUSES)
 FAULT_FIELDS = FIELDS + ["t_start_s", "t_end_s", "dead_nodes"]
 # Raw causes a dead node can explain: no pose in time, the oracle never learned the
 # scene, the controller could not reach the oracle (or got no answer within its
 # deadline), the pick call itself failed.
-EXPLAINABLE = {"no_grasp", "oracle_unknown", "backend_error", "oracle_timeout", "pick_call_failed"}
+ORACLE_CAUSES = {ORACLE_UNKNOWN, BACKEND_ERROR, ORACLE_TIMEOUT, PICK_CALL_FAILED}
+EXPLAINABLE = {NO_GRASP} | ORACLE_CAUSES
 
 
 @dataclass(frozen=True)
@@ -64,16 +67,15 @@ def name_cause(cause, detail, strategy, dead):
     entries seen down during the trial (a nodelet counts as down while it is not loaded)."""
     if cause not in EXPLAINABLE or not dead:
         return cause, detail
-    oracle_cause = cause in ("oracle_unknown", "backend_error", "oracle_timeout", "pick_call_failed")
-    if oracle_cause and "oracle" in dead:
-        return "oracle_down", f"{detail}; dead: oracle"
-    if cause == "no_grasp":
+    if cause in ORACLE_CAUSES and "oracle" in dead:
+        return ORACLE_DOWN, f"{detail}; dead: oracle"
+    if cause == NO_GRASP:
         down = sorted(required_nodes(strategy) & set(dead))
         perception = [n for n in down if n != "detector"]
         if perception:
-            return "perception_down", f"{detail}; dead: {', '.join(down)}"
+            return PERCEPTION_DOWN, f"{detail}; dead: {', '.join(down)}"
         if down:
-            return "detector_down", f"{detail}; dead: detector"
+            return DETECTOR_DOWN, f"{detail}; dead: detector"
     return cause, detail
 
 

@@ -19,21 +19,18 @@ from pathlib import Path
 
 import numpy as np
 
-from bag_msgs.msg import PickCause
 from bag_sim.camera import render
 from bag_sim.camera_pose import pose_model, scene_camera
-from bag_sim.causes import name as cause_name
 from bag_sim.config import load_physics
 from bag_sim.io import write_pcd
-from bag_sim.judge import MODELS, SEAL_CAUSES, judge
+from bag_sim.judge import MODELS, feedback_outcome, judge
 from bag_sim.scene import build_scene
 
+from .causes import NO_GRASP, NO_SEALABLE_PATCH
 from .grid import BEYOND_METHODS, PAPER_METHODS, scene_spec
 from .presets import fusion_frames, scene_parameters
 from .sweep import chunk_size, chunks, digest, run_sweep
 
-# A frame where seal_aware predicts that no candidate seals (grasp_cli's "cause").
-NO_SEALABLE_PATCH = cause_name(PickCause.NO_SEALABLE_PATCH)
 # Every method on bag_perception's preset of its name, as the nodelets run it (with the
 # experiment's scene parameters on top).
 CLI_ARGS = {method: ["--preset", method] + [a for k, v in scene_parameters(method).items() for a in ("--set", f"{k}={v}")]
@@ -231,7 +228,7 @@ def judge_row(row, physics, methods=None, models=MODELS, cam=None, scene=None):
     for method, (strategy, attempts) in methods.items():
         perception = row["perception"].get(strategy, {"error": "not perceived"})
         if "error" in perception or not perception.get("candidates"):
-            cause = NO_SEALABLE_PATCH if perception.get("error") == NO_SEALABLE_PATCH else "no_grasp"
+            cause = NO_SEALABLE_PATCH if perception.get("error") == NO_SEALABLE_PATCH else NO_GRASP
             out[method] = {m: (False, cause, 0) for m in models}
             continue
         candidates = perception["candidates"][:attempts]
@@ -243,13 +240,8 @@ def judge_row(row, physics, methods=None, models=MODELS, cam=None, scene=None):
                 verdicts[k] = judge(scene, c, a, seed=(row["seed"], k), physics=physics, models=models)
             return verdicts[k]
 
-        out[method] = {}
-        for m in models:
-            for k in range(len(candidates)):
-                r = getattr(verdict(k), m)
-                if r.cause not in SEAL_CAUSES or k == len(candidates) - 1:
-                    out[method][m] = (bool(r.success), r.cause, k + 1)
-                    break
+        # Verdicts are judged lazily: a candidate after the one that ends the pick costs nothing.
+        out[method] = {m: feedback_outcome(getattr(verdict(k), m) for k in range(len(candidates))) for m in models}
     return out
 
 

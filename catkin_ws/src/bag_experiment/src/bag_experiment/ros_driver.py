@@ -25,7 +25,7 @@ from bag_sim.judge import feedback_outcome
 from bag_sim.scene import build_scene
 
 from .grid import multibag_spec, scene_spec
-from .offline import NO_SEALABLE_PATCH
+from .causes import NO_GRASP, NO_SEALABLE_PATCH
 from .presets import predicts_seal
 from .report import oracle_cause
 from .session import CONTROLLER_ORACLE_TIMEOUT
@@ -317,7 +317,7 @@ class TrialDriver:
             answer = answers.get(strategy)
             row = dict(row_base, strategy=method)
             if answer is None or isinstance(answer[0], NoSealablePatch):
-                cause = "no_grasp" if answer is None else NO_SEALABLE_PATCH
+                cause = NO_GRASP if answer is None else NO_SEALABLE_PATCH
                 row.update(success=False, cause=cause, oracle_cause=cause, lip_success=False, lip_cause=cause,
                            dexnet_success=False, dexnet_cause=cause,
                            detail="no grasp pose from perception in time" if answer is None else answer[0].detail,

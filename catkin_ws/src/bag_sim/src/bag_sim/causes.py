@@ -25,3 +25,12 @@ def code(name):
 def name(value):
     """The name of a cause code; "unknown" for a code that is not listed."""
     return NAMES.get(value, "unknown")
+
+
+def names(*codes):
+    """The names of `codes` (PickCause constants), in order: how a module lists the causes
+    it can give. ValueError for a code that is not listed."""
+    unknown = [c for c in codes if c not in NAMES or c == UNKNOWN]
+    if unknown:
+        raise ValueError(f"not bag_msgs/PickCause codes: {unknown}")
+    return tuple(NAMES[c] for c in codes)

@@ -31,12 +31,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from bag_msgs.msg import PickCause
+
+from .causes import names as cause_names
 from .bag import PART_NAMES, PART_PORT, PART_SEAM, PART_TUBE, SEALABLE_PARTS
 from .config import load_physics
 
 SECTION = "dexnet_judge"
 # Every cause this judge can give (names of bag_msgs/PickCause): seal stage, then hold.
-CAUSES = ("no_contact", "port", "off_body", "straddles_edge", "no_seal", "peel", "slip")
+# The causes this judge gives, as bag_msgs/PickCause codes.
+CAUSES = cause_names(PickCause.NO_CONTACT, PickCause.PORT, PickCause.OFF_BODY, PickCause.STRADDLES_EDGE,
+                     PickCause.NO_SEAL, PickCause.PEEL, PickCause.SLIP)
 _BACK = 0.20  # m: rays start this far behind the executed rim centre
 
 

@@ -15,6 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bag_msgs.msg import PickCause
+
+from .causes import names as cause_names
 from .conditions import scene_conditions
 from .config import load_physics
 from .dexnet_judge import check_dexnet
@@ -23,18 +26,25 @@ from .lip_model import check_seal_lip
 from .oracle import GraspResult, check_grasp
 
 MODELS = ("ring", "lip", "dexnet")
-# Causes at the seal stage: no vacuum builds, so a controller with seal feedback tries its
-# next candidate; every other failure happens with the bag already held.
-SEAL_CAUSES = frozenset({"off_body", "straddles_edge", "tilt_limit", "port", "no_seal", "push_off", "no_contact"})
+# Causes at the seal stage (bag_msgs/PickCause codes): no vacuum builds, so a controller with
+# seal feedback tries its next candidate; every other failure happens with the bag already held.
+SEAL_CAUSES = frozenset(cause_names(PickCause.OFF_BODY, PickCause.STRADDLES_EDGE, PickCause.TILT_LIMIT,
+                                    PickCause.PORT, PickCause.NO_SEAL, PickCause.PUSH_OFF, PickCause.NO_CONTACT))
 
 
 def feedback_outcome(results):
-    """(success, cause, attempts) of a pick over the ranked list under one model: the first
-    result that is not a seal-stage failure ends it, else the last one tried."""
+    """(success, cause, attempts) of a pick over the ranked list under one model, the
+    controller's seal feedback: the first result that is not a seal-stage failure ends it,
+    else the last one tried. `results` may be lazy (a generator): a result after the one
+    that ends the pick is never asked for."""
+    last = None
     for k, r in enumerate(results):
-        if r.cause not in SEAL_CAUSES or k == len(results) - 1:
+        if r.cause not in SEAL_CAUSES:
             return bool(r.success), r.cause, k + 1
-    raise ValueError("no results")
+        last = (bool(r.success), r.cause, k + 1)
+    if last is None:
+        raise ValueError("no results")
+    return last
 
 
 @dataclass

@@ -29,11 +29,16 @@ passed in by bag_sim.judge).
 """
 import numpy as np
 
+from bag_msgs.msg import PickCause
+
+from .causes import names as cause_names
 from .bag import PART_PORT, PART_TUBE, PART_BODY, PART_LABEL
 from .lip_hold import LipResult, hold_and_carry
 
-CAUSES = ("off_body", "straddles_edge", "tilt_limit", "port", "no_seal", "peel", "slip", "push_off", "melting",
-          "no_contact")
+# The causes this model gives, as bag_msgs/PickCause codes (the order breaks ties).
+CAUSES = cause_names(PickCause.OFF_BODY, PickCause.STRADDLES_EDGE, PickCause.TILT_LIMIT, PickCause.PORT,
+                     PickCause.NO_SEAL, PickCause.PEEL, PickCause.SLIP, PickCause.PUSH_OFF, PickCause.MELTING,
+                     PickCause.NO_CONTACT)
 
 _BACK = 0.20  # m: rays start this far behind the commanded centre
 _WRAP_DEG = 85.0  # a lip point whose surface turns this far from the cup has gone over an edge

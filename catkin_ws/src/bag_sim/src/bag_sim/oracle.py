@@ -26,6 +26,9 @@ config/physics.yaml, sections cup, vacuum, hold, melt):
 """
 import numpy as np
 
+from bag_msgs.msg import PickCause
+
+from .causes import names as cause_names
 from .bag import PART_PORT, PART_TUBE, PART_SEAM, SEALABLE_PARTS, PART_NAMES
 from .conditions import scene_conditions
 from .config import load_physics
@@ -33,8 +36,10 @@ from .ring_hold import GraspResult, fail, push_hold_transport
 
 __all__ = ["CAUSES", "GraspResult", "check_grasp", "lip_conformity", "bag_surface_point", "body_center_local"]
 
-CAUSES = ("off_body", "straddles_edge", "tilt_limit", "port", "no_seal", "peel", "slip", "push_off", "melting",
-          "no_contact")
+# The causes this model gives, as bag_msgs/PickCause codes (the order breaks ties).
+CAUSES = cause_names(PickCause.OFF_BODY, PickCause.STRADDLES_EDGE, PickCause.TILT_LIMIT, PickCause.PORT,
+                     PickCause.NO_SEAL, PickCause.PEEL, PickCause.SLIP, PickCause.PUSH_OFF, PickCause.MELTING,
+                     PickCause.NO_CONTACT)
 _BACK = 0.20  # m: rays start this far behind the commanded centre
 
 

@@ -18,6 +18,9 @@ PHYSICS = Path(__file__).resolve().parents[2] / "config" / "physics.yaml"
 RING = ("oracle", "ring_hold", "thermal")
 LIP = ("lip_model", "lip_hold", "lip_thermal")
 SCENE_INPUTS = ("bag", "conditions", "config", "geometry")  # the world both models are given
+# The names of the causes a model gives: bag_msgs/PickCause's, the whole system's vocabulary
+# (the controller's too), no physics.
+VOCABULARY = ("causes",)
 SCENE_SECTIONS = ("room",)  # read by bag_sim.conditions; its names are the conditions' keys
 
 
@@ -141,7 +144,8 @@ def test_the_two_models_share_no_code_and_read_disjoint_physics_sections():
     ring_imports = set().union(*(facts[m][0] for m in RING))
     lip_imports = set().union(*(facts[m][0] for m in LIP))
     assert not ring_imports & set(LIP) and not lip_imports & set(RING)
-    assert lip_imports <= set(LIP) | set(SCENE_INPUTS) and ring_imports <= set(RING) | set(SCENE_INPUTS)
+    shared = set(SCENE_INPUTS) | set(VOCABULARY)
+    assert lip_imports <= set(LIP) | shared and ring_imports <= set(RING) | shared
     ring_sections = set().union(*(facts[m][1] for m in RING)) & set(sections)
     lip_sections = set().union(*(facts[m][1] for m in LIP)) & set(sections)
     assert ring_sections == {"cup", "vacuum", "hold", "melt"} and lip_sections == {"lip_model", "lip_hold", "lip_thermal"}
