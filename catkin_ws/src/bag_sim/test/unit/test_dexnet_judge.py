@@ -177,12 +177,28 @@ def test_imports_nothing_of_the_other_judges_or_the_strategies():
     assert not [m for m in every if m and (m.startswith("bag_perception") or "seal_aware" in m)]
 
 
+class _OnlyOwnSection(dict):
+    """Physics holding the judge's own section; asking for any other key fails the test."""
+
+    def __getitem__(self, key):
+        assert key == SECTION, f"the Dex-Net judge read physics section {key!r}"
+        return dict.__getitem__(self, key)
+
+    def get(self, key, default=None):
+        assert key == SECTION, f"the Dex-Net judge read physics section {key!r}"
+        return dict.get(self, key, default)
+
+
 def test_reads_only_its_own_physics_section():
-    text = (Path(__file__).resolve().parents[2] / "src" / "bag_sim" / "dexnet_judge.py").read_text()
-    others = set(PHYSICS) - {SECTION}
-    assert not [s for s in others if '"%s"' % s in text or "'%s'" % s in text]
-    r = check_dexnet(plate(), [0, 0, 0.02], DOWN, 0.01, 0, ONLY_OWN)    # runs with nothing but its section
-    assert r.success
+    physics = _OnlyOwnSection({SECTION: D})
+    # A seal, a rim past the edge, a step under the rim, a bag too heavy for the hold: every
+    # stage of the judge runs, reading nothing but its section.
+    outcomes = [check_dexnet(plate(), [0, 0, 0.02], DOWN, 0.01, 0, physics),
+                check_dexnet(plate(), [0.09, 0, 0.02], DOWN, 0.01, 0, physics),
+                check_dexnet(plate(steps=[(0.005, 0.02)]), [0, 0, 0.02], DOWN, 0.01, 0, physics),
+                check_dexnet(plate(mass=3.0, com=(0.1, 0, 0.01)), [0, 0, 0.02], DOWN, 0.01, 0, physics)]
+    assert outcomes[0].success and not any(r.success for r in outcomes[1:])
+    assert len({r.cause for r in outcomes[1:]}) >= 2
 
 
 def test_every_cause_is_a_pick_cause_and_the_hold_causes_follow_a_seal():

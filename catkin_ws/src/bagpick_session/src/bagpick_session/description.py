@@ -33,6 +33,16 @@ class Node:
     methods: tuple = ()  # the methods a per-method node serves
     preprocess: str = ""  # for a per-method node: the Preprocess node of its unit
     camera_cloud: bool = False  # a per-method node whose unit reads the camera's cloud, no Preprocess
+    params: tuple = ()  # (name, value) of each private parameter the line sets, in order
+    remaps: tuple = ()  # (from, to) of each remap the line sets
+
+    def parameters(self):
+        """{name: value} the node reads from its line (`_name:=value`), values as given."""
+        return dict(self.params)
+
+    def remapped(self, name):
+        """What topic `name` of the node resolves to (its own name when not remapped)."""
+        return dict(self.remaps).get(name, name)
 
     def line(self):
         return " ".join(self.argv)
@@ -154,14 +164,15 @@ def _build(entry, values, scene, unit=None):
     params = {k: sub(v) for k, v in (entry.get("params") or {}).items()}
     if entry.get("scene_params"):
         params.update(scene)
-    argv += [f"_{k}:={_format(v)}" for k, v in params.items() if v not in ([], (), None, "")]
+    params = {k: v for k, v in params.items() if v not in ([], (), None, "")}
+    argv += [f"_{k}:={_format(v)}" for k, v in params.items()]
     prefix = f"/{ns}/" if ns else "/"
-    for source, target in (entry.get("remaps") or {}).items():
-        target = sub(target)
-        if target != prefix + source:
-            argv.append(f"{source}:={target}")
+    remaps = {source: sub(target) for source, target in (entry.get("remaps") or {}).items()}
+    remaps = {source: target for source, target in remaps.items() if target != prefix + source}
+    argv += [f"{source}:={target}" for source, target in remaps.items()]
     return Node(name, tuple(argv), manager, entry.get("note", ""), sub(entry.get("nodelet", "")),
-                tuple(unit.methods) if unit else (), unit.preprocess() if unit else "", bool(unit and unit.camera_cloud))
+                tuple(unit.methods) if unit else (), unit.preprocess() if unit else "", bool(unit and unit.camera_cloud),
+                tuple(params.items()), tuple(remaps.items()))
 
 
 def _wanted(entry, unit, units, methods, description):
