@@ -18,7 +18,9 @@ SRC = REPO / "catkin_ws" / "src"
 UR = "ur5_suction_control/src/"
 EXP = "bag_experiment/src/bag_experiment/"
 CPP_FILES = [UR + f for f in ("pick_run.cpp", "pick_sequence.cpp", "sim_backend.cpp", "vacuum_switch.cpp",
-                              "urscript_backend.cpp", "ros/controller_node.cpp")]
+                              "urscript_backend.cpp", "ros/controller_node.cpp", "ros/oracle_client.cpp",
+                              "ros/sim_pacing.cpp", "ros/pick_service.cpp", "ros/state_publisher.cpp",
+                              "ros/node_params.cpp")]
 PY_FILES = [EXP + f for f in ("session.py", "ros_driver.py", "fault_driver.py")]
 CPP_WAIT = re.compile(r"waitFor\w*\(|\.call\(|\bsleep\(|sleep_for\(|wait_for\(|\.wait\(|::recv\(|::poll\(|"
                       r"::connect\(|::send\(|\.join\(|waitForShutdown|lookupTransform\(|^\s*while \(")
@@ -70,15 +72,15 @@ REVIEWED = [
      r"void UrScriptBackend::wait\(double seconds\)", "the seconds asked for (poll period, release_time)"),
     # -- the controller node
     (UR + "ros/controller_node.cpp", r"ur->waitForState\(5\.0\)", r"within 5 s", "~robot_host unreachable: exit"),
-    (UR + "ros/controller_node.cpp", r"oracle_calls_\.call\(", r"\},\s*timeout, reply\)",
+    (UR + "ros/oracle_client.cpp", r"oracle_calls_\.call\(", r"\},\s*timeout, reply\)",
      "~oracle_timeout: oracle_timeout (DeadlineCaller)"),
-    (UR + "ros/controller_node.cpp", r"client\.waitForExistence\(ros::Duration\(timeout\)\)", r"oracle_calls_\.call\(",
+    (UR + "ros/oracle_client.cpp", r"client\.waitForExistence\(ros::Duration\(timeout\)\)", r"oracle_calls_\.call\(",
      "on the DeadlineCaller's worker: ~oracle_timeout"),
-    (UR + "ros/controller_node.cpp", r"client\.call\(srv\)", r"oracle_calls_\.call\(",
+    (UR + "ros/oracle_client.cpp", r"client\.call\(srv\)", r"oracle_calls_\.call\(",
      "on the DeadlineCaller's worker: ~oracle_timeout"),
-    (UR + "ros/controller_node.cpp", r"\(target - now\)\.sleep\(\)", r"\(s\.t - sim_t0_\) / time_scale_",
+    (UR + "ros/sim_pacing.cpp", r"\(target - now\)\.sleep\(\)", r"\(s\.t - sim_t0_\) / time_scale_",
      "one sim step paced to wall time (dt / ~time_scale)"),
-    (UR + "ros/controller_node.cpp", r"tf_buffer_\.lookupTransform\(", r"ros::Duration\(tf_timeout_\)",
+    (UR + "ros/pick_service.cpp", r"tf_buffer_\.lookupTransform\(", r"ros::Duration\(tf_timeout_\)",
      "~tf_timeout: invalid_input"),
     (UR + "ros/controller_node.cpp", r"ros::waitForShutdown\(\)", r"AsyncSpinner",
      "the node's life, not a wait for an answer"),

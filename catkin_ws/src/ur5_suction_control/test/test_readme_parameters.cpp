@@ -1,5 +1,6 @@
 // The README's parameter table and the node's parameters stay in sync: every private
-// parameter controller_node reads is a row of the table, and every row is read.
+// parameter controller_node reads (src/ros/node_params.cpp, where it reads them all) is a
+// row of the table, and every row is read.
 #include <gtest/gtest.h>
 #include <fstream>
 #include <regex>
@@ -21,7 +22,7 @@ std::set<std::string> matches(const std::string& text, const std::regex& re) {
 }  // namespace
 
 TEST(Readme, ParameterTableMatchesTheNode) {
-  const std::string node = slurp(UR5SC_SOURCE_DIR "/src/ros/controller_node.cpp");
+  const std::string node = slurp(UR5SC_SOURCE_DIR "/src/ros/node_params.cpp");
   const std::string readme = slurp(UR5SC_SOURCE_DIR "/README.md");
   ASSERT_FALSE(node.empty());
   const size_t a = readme.find("### Parameters"), b = readme.find("\n### ", a + 1);
