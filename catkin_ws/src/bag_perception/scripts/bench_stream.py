@@ -33,10 +33,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # the bench's mo
 from stream_frames import ensure_frames, replay_args  # noqa: E402
 from stream_measure import conversion_times, core_times, proc_cpu_s, sample_until  # noqa: E402
 from stream_report import write_bench_report, write_soak_report  # noqa: E402
-from stream_session import (CONFIGURATIONS, DEPLOYED, GRASP, MANAGER_CPU, OTHER_CPU, STRATEGIES,  # noqa: E402,F401
-                            Processes, deployed_name, detector_node, load, load_nodes, perception_nodes,
-                            start_anchor_pcl_ros, start_common, uses_detector, wait_for_subscriber)
-from stream_report import goal_lines  # noqa: E402,F401 (the goals' test reads them here)
+from stream_session import (CONFIGURATIONS, DEPLOYED, GRASP, OTHER_CPU, Processes, detector_node,  # noqa: E402
+                            load, load_nodes, perception_nodes, start_anchor_pcl_ros, start_common, uses_detector,
+                            wait_for_subscriber)
 
 REPO = Path(__file__).resolve().parents[4]
 
