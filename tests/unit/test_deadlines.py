@@ -39,7 +39,7 @@ REVIEWED = [
      "one poll period, within pick.seal_timeout"),
     (UR + "pick_run.cpp", r"b_\.wait\(pc_\.release_time\)", r"b_\.wait\(pc_\.release_time\)", "pick.release_time"),
     (UR + "sim_backend.cpp", r"while \(left > 1e-12\)", r"left -= dt", "simulated seconds asked for"),
-    (UR + "vacuum_switch.cpp", r"Status VacuumSwitch::send", r"b\.setVacuum\(on, ctx\)",
+    (UR + "vacuum_switch.cpp", r"Status VacuumSwitch::send", r"b\.setVacuum\(on\)",
      "not a wait: the backend's setVacuum (sim: the oracle's deadline in the node)"),
     # -- the URScript backend
     (UR + "urscript_backend.cpp", r"::connect\(fd", r"::poll\(&pf, 1, static_cast<int>\(timeout_s \* 1000\)\)",

@@ -8,6 +8,10 @@ namespace ur5sc {
 PickRun::PickRun(PickSequencer& seq, const std::vector<Pose>& grasps, Backend& b, int max_contacts)
     : seq_(seq), pc_(seq.cfg_.pick), grasps_(grasps), b_(b), max_contacts_(max_contacts), t0_(b.now()) {}
 
+std::string PickRun::sealVerdictCause() const {
+  return seq_.world_ != nullptr ? seq_.world_->sealVerdictCause() : "";
+}
+
 PickOutcome PickRun::run() {
   PickState s = PickState::Plan;
   try {
@@ -29,7 +33,7 @@ PickOutcome PickRun::failThrown(PickState s, const std::string& what) {
     seq_.vacuum_.hold();
     st.detail += "; vacuum kept ON: the bag may hang on the cup where the arm stopped";
   } else if (seq_.vacuum_.state() != VacuumState::Off) {
-    const Status off = seq_.vacuum_.off(b_, ctx_);
+    const Status off = seq_.vacuum_.off(b_);
     st.detail += off.ok ? "; vacuum switched off" : "; " + off.cause + ": " + off.detail;
   }
   fail(st, stateName(s));
@@ -60,7 +64,7 @@ void PickRun::record(int index, const std::string& step, const Status& st, bool 
   a.cause = st.ok ? "" : st.cause;
   a.detail = st.detail;
   a.contact = contact;
-  if (contact) a.oracle_cause = b_.sealVerdictCause();
+  if (contact) a.oracle_cause = sealVerdictCause();
   a.vacuum_pressure = pressure;
   a.start_time = start - t0_;
   a.end_time = b_.now() - t0_;
@@ -74,7 +78,7 @@ PickEvent PickRun::fail(const Status& st, const std::string& step) {
   out_.detail = "step=" + step + ": " + st.detail;
   const std::string diag = b_.diagnosis();
   if (!diag.empty()) out_.detail += " [" + diag + "]";
-  out_.oracle_cause = b_.sealVerdictCause();
+  out_.oracle_cause = sealVerdictCause();
   if (out_.seal_attempts > 1) {
     out_.detail += "; " + std::to_string(out_.seal_attempts) + " seal attempts:";
     for (const auto& a : out_.records)
@@ -137,7 +141,8 @@ PickEvent PickRun::vacuumOn() {
   ctx_.push_depth = pc_.push_depth;
   ctx_.transport_time = plan_.lift_line.duration() + plan_.to_place.duration();
   ++out_.seal_attempts;
-  Status s = seq_.vacuum_.on(b_, ctx_);
+  if (seq_.world_ != nullptr) seq_.world_->contactMade(ctx_);
+  Status s = seq_.vacuum_.on(b_);
   if (s.ok) return PickEvent::Ok;
   // The switch turned the vacuum off again: back off the bag along the normal, as after no seal.
   if (seq_.vacuum_.state() == VacuumState::Off) {
@@ -147,7 +152,7 @@ PickEvent PickRun::vacuumOn() {
   return failAttempt(s, "vacuum_on", true, 0.0);
 }
 
-Status PickRun::vacuumOff() { return seq_.vacuum_.off(b_, ctx_); }
+Status PickRun::vacuumOff() { return seq_.vacuum_.off(b_); }
 
 PickEvent PickRun::sealWait() {
   const double tw = b_.now();
@@ -204,12 +209,11 @@ PickEvent PickRun::carry(const Trajectory& tr, bool starts_lift, const std::stri
   ExecOptions monitored;
   monitored.monitor_vacuum = true;
   monitored.min_pressure = pc_.seal_pressure_threshold;
-  monitored.starts_lift = starts_lift;
   monitored.holding = true;
   carrying_ = true;
-  Status s = seq_.exec(b_, tr, monitored);
+  Status s = seq_.exec(b_, tr, monitored, starts_lift);
   if (s.ok) return PickEvent::Ok;
-  seq_.stopCarrying(b_, ctx_, s);
+  seq_.stopCarrying(b_, s);
   return failAttempt(s, step, true, pressure_);
 }
 

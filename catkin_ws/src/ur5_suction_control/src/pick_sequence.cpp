@@ -162,7 +162,7 @@ Status PickSequencer::vacuumGate(const Trajectory& tr, const ExecOptions& opts) 
                                           (opts.holding ? " for a carry" : " and no bag is carried"));
 }
 
-Status PickSequencer::exec(Backend& b, const Trajectory& tr, ExecOptions opts) {
+Status PickSequencer::exec(Backend& b, const Trajectory& tr, ExecOptions opts, bool lifts) {
   Status s = vacuumGate(tr, opts);
   if (!s.ok) return s;
   // The envelope once more, right before the hardware sees it ("whatever sent it").
@@ -179,6 +179,7 @@ Status PickSequencer::exec(Backend& b, const Trajectory& tr, ExecOptions opts) {
   opts.timeout = tr.duration() * cfg_.pick.motion_timeout_factor + 1.0;
   opts.max_state_age = cfg_.pick.max_state_age;
   if (on_trajectory) on_trajectory(tr);
+  if (lifts && world_ != nullptr) world_->liftStarts();
   return b.execute(tr, opts);
 }
 
@@ -187,9 +188,9 @@ Status PickSequencer::exec(Backend& b, const Trajectory& tr, ExecOptions opts) {
 // timeout, link down) the bag may still hang on the cup, and releasing it where the arm
 // stopped would drop it, so the vacuum stays on.
 // A failed off (vacuum_fault) is added to the detail; the carry's cause stays the cause.
-void PickSequencer::stopCarrying(Backend& b, const VacuumContext& ctx, Status& s) {
+void PickSequencer::stopCarrying(Backend& b, Status& s) {
   if (s.cause == "seal_lost") {
-    const Status off = vacuum_.off(b, ctx);
+    const Status off = vacuum_.off(b);
     if (!off.ok) s.detail += "; " + off.cause + ": " + off.detail;
     return;
   }
@@ -204,10 +205,10 @@ Status PickSequencer::vacuumReady(Backend& b) {
     return Status::Fail("vacuum_held", "the vacuum still holds the bag of a carry that failed; put the bag "
                                        "down, then release the vacuum (release_vacuum)");
   if (vacuum_.state() == VacuumState::Off) return Status::Ok();
-  return vacuum_.off(b, VacuumContext());
+  return vacuum_.off(b);
 }
 
-Status PickSequencer::releaseVacuum(Backend& b) { return vacuum_.off(b, VacuumContext()); }
+Status PickSequencer::releaseVacuum(Backend& b) { return vacuum_.off(b); }
 
 int PickSequencer::contactsAllowed(int requested) const {
   return requested > 0 ? requested : cfg_.pick.max_seal_attempts;
@@ -229,6 +230,11 @@ PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int 
     out.failed_step = "vacuum";
     return out;
   }
+  // A backend that simulates the world hears of contacts and lifts (seal_observer.h).
+  struct WorldScope {
+    SealObserver*& world;
+    ~WorldScope() { world = nullptr; }
+  } scope{world_ = dynamic_cast<SealObserver*>(&b)};
   return PickRun(*this, grasps, b, contactsAllowed(max_seal_attempts)).run();
 }
 

@@ -21,7 +21,6 @@ void SimBackend::advance(double dt) {
 
 Status SimBackend::execute(const Trajectory& traj, const ExecOptions& opts) {
   if (traj.empty()) return Status::Fail("backend_error", "empty trajectory");
-  if (opts.starts_lift && lift_start_ < 0.0) lift_start_ = t_;
   for (size_t i = 1; i < traj.t.size(); ++i) {
     q_ = traj.q[i];
     qd_ = traj.qd[i];
@@ -40,8 +39,13 @@ Status SimBackend::execute(const Trajectory& traj, const ExecOptions& opts) {
   return Status::Ok();
 }
 
-Status SimBackend::setVacuum(bool on, const VacuumContext& ctx) {
+void SimBackend::liftStarts() {
+  if (lift_start_ < 0.0) lift_start_ = t_;
+}
+
+Status SimBackend::setVacuum(bool on) {
   if (on && !vacuum_on_) {
+    const VacuumContext ctx = contact_;
     answer_ = oracle_ ? oracle_(ctx) : OracleAnswer();
     if (!answer_.ok) {
       have_answer_ = false;

@@ -363,7 +363,7 @@ Status UrScriptBackend::haltOnStop(const std::string& name, const Status& mode, 
                                       "; the motion is abandoned, not resumed after the release");
 }
 
-Status UrScriptBackend::setVacuum(bool on, const VacuumContext&) {
+Status UrScriptBackend::setVacuum(bool on) {
   halted_ = false;
   return sendScript("  set_digital_out(" + std::to_string(cfg_.vacuum_output) + ", " +
                     (on ? "True" : "False") + ")\n");

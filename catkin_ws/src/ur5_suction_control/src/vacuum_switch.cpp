@@ -3,10 +3,10 @@
 namespace ur5sc {
 
 // A backend that throws leaves the valve in doubt: Unknown, told, and the throw goes on.
-Status VacuumSwitch::send(Backend& b, bool on, const VacuumContext& ctx) {
+Status VacuumSwitch::send(Backend& b, bool on) {
   Status s;
   try {
-    s = b.setVacuum(on, ctx);
+    s = b.setVacuum(on);
   } catch (...) {
     state_ = VacuumState::Unknown;
     if (listener_) listener_(on);
@@ -20,19 +20,19 @@ Status VacuumSwitch::send(Backend& b, bool on, const VacuumContext& ctx) {
   return s;
 }
 
-Status VacuumSwitch::on(Backend& b, const VacuumContext& ctx) {
-  Status s = send(b, true, ctx);
+Status VacuumSwitch::on(Backend& b) {
+  Status s = send(b, true);
   if (s.ok) return s;
-  const Status off_again = send(b, false, ctx);
+  const Status off_again = send(b, false);
   s.detail += off_again.ok ? "; vacuum switched off again"
                            : "; switching the vacuum off again failed (" + off_again.cause + ": " +
                                  off_again.detail + "): its state is unknown";
   return s;
 }
 
-Status VacuumSwitch::off(Backend& b, const VacuumContext& ctx) {
+Status VacuumSwitch::off(Backend& b) {
   held_ = false;  // off is meant: whatever the answer, no bag is held for any more
-  const Status s = send(b, false, ctx);
+  const Status s = send(b, false);
   if (s.ok) return s;
   return Status::Fail("vacuum_fault", "the backend refused to switch the vacuum off (" + s.cause + ": " +
                                           s.detail + "); its state is unknown, no motion without a bag");

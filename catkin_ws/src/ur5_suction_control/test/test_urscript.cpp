@@ -46,7 +46,7 @@ TEST(UrScript, MovesIoReconnectAndSealLoss) {
   EXPECT_LT((ur.jointPositions() - goal).cwiseAbs().maxCoeff(), 0.002);
   EXPECT_GE(ur.reconnects(), 1);
   // movel + vacuum: the switch closes, pressure reported.
-  ASSERT_TRUE(ur.setVacuum(true, VacuumContext()).ok);
+  ASSERT_TRUE(ur.setVacuum(true).ok);
   std::this_thread::sleep_for(std::chrono::milliseconds(60));
   EXPECT_GT(ur.vacuumPressure(), 30000.0);
   JointVector g2 = goal;

@@ -210,12 +210,12 @@ TEST(VacuumOwner, UrScriptLinkDownDuringVacuumOnLeavesTheVacuumUnknown) {
   std::vector<bool> published;
   const std::function<void(bool)> listener = [&](bool on) { published.push_back(on); };
   VacuumSwitch vacuum(listener);
-  const Status s = vacuum.on(ur, VacuumContext());
+  const Status s = vacuum.on(ur);
   EXPECT_EQ(s.cause, "backend_error");
   EXPECT_NE(s.detail.find("state is unknown"), std::string::npos) << s.detail;
   EXPECT_EQ(vacuum.state(), VacuumState::Unknown);
   EXPECT_EQ(published, (std::vector<bool>{true, false}));  // both commands, as sent
-  EXPECT_EQ(vacuum.off(ur, VacuumContext()).cause, "vacuum_fault");
+  EXPECT_EQ(vacuum.off(ur).cause, "vacuum_fault");
 }
 
 // ---- Every fault at every step, then the next pick: never a motion without a bag while

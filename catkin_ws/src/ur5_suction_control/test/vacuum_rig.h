@@ -25,12 +25,12 @@ class RecordingSim : public ur5sc::SimBackend {
   std::vector<Move> moves;
   bool maybe_on = false;
 
-  ur5sc::Status setVacuum(bool on, const ur5sc::VacuumContext& c) override {
+  ur5sc::Status setVacuum(bool on) override {
     sent.push_back(on);
     if (on) maybe_on = true;  // from here on the valve may be open, whatever the answer
     if (on && fail_on) return ur5sc::Status::Fail("backend_error", "scripted: link dropped during the command");
     if (!on && fail_off) return ur5sc::Status::Fail("backend_error", "scripted: link down");
-    const ur5sc::Status s = SimBackend::setVacuum(on, c);
+    const ur5sc::Status s = SimBackend::setVacuum(on);
     if (!on && s.ok) maybe_on = false;
     return s;
   }

@@ -6,13 +6,6 @@
 
 namespace ur5sc {
 
-struct VacuumContext {        // what the oracle (sim) needs when the vacuum turns on
-  Eigen::Vector3d cup_center = Eigen::Vector3d::Zero();  // rim centre at first contact
-  Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();   // unit, cup -> into the surface
-  double push_depth = 0.0;
-  double transport_time = 0.0;
-};
-
 // The latest joint state the backend holds, with its age. `plausible` is false when the
 // newest data the backend received was rejected (non-finite, out of range, all zeros
 // while the arm was elsewhere); `q` is then the last accepted state and `why` says why.
@@ -26,7 +19,6 @@ struct StateSample {
 struct ExecOptions {
   bool monitor_vacuum = false;   // stop the arm when the pressure drops below min_pressure
   double min_pressure = 0.0;     // Pa
-  bool starts_lift = false;      // this motion lifts the grasped object (sim seal clock)
   bool holding = false;          // the cup holds the bag: any stop keeps the vacuum on
   double timeout = 0.0;          // s; 0 = none
   double max_state_age = 0.0;    // s; refuse to start / stop when the state gets older; 0 = none
@@ -47,17 +39,14 @@ class Backend {
   // stale_state (refused before any command), state_lost (state lost mid-motion: stopped);
   // URScript also the robot's modes (protective_stop, emergency_stop, ..., ur_rt_packet.h).
   virtual Status execute(const Trajectory& traj, const ExecOptions& opts) = 0;
-  virtual Status setVacuum(bool on, const VacuumContext& ctx) = 0;
+  virtual Status setVacuum(bool on) = 0;
   virtual double vacuumPressure() = 0;  // Pa below ambient
   virtual void wait(double seconds) = 0;
   // s between fresh readings of the state and the vacuum: the step of the seal poll.
   virtual double pollPeriod() const = 0;
   virtual double now() = 0;
-  // Extra information for a failure report (e.g. the oracle's cause); may be "".
+  // Extra information for a failure report; may be "".
   virtual std::string diagnosis() { return ""; }
-  // The physical cause of the last seal verdict (sim: the oracle's cause name), "" when
-  // there is none; carried as a typed field so no one parses diagnosis().
-  virtual std::string sealVerdictCause() { return ""; }
 };
 
 }  // namespace ur5sc

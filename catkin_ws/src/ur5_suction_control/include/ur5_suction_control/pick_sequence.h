@@ -9,6 +9,7 @@
 #include "ur5_suction_control/checks.h"
 #include "ur5_suction_control/config.h"
 #include "ur5_suction_control/ik_solver.h"
+#include "ur5_suction_control/seal_observer.h"
 #include "ur5_suction_control/vacuum_switch.h"
 
 namespace ur5sc {
@@ -85,11 +86,12 @@ class PickSequencer {
   Status planCartesian(const std::string& name, const JointVector& from, const Pose& target,
                        double speed, Trajectory& out);
   Status finish(const std::string& name, Trajectory& tr);  // collision + envelope checks
-  Status exec(Backend& b, const Trajectory& tr, ExecOptions opts);
+  // `lifts`: the motion lifts the grasped object (a simulated world's seal clock starts).
+  Status exec(Backend& b, const Trajectory& tr, ExecOptions opts, bool lifts = false);
   Status currentState(Backend& b, JointVector& q) const;  // the state gate
   Status vacuumGate(const Trajectory& tr, const ExecOptions& opts) const;
   Status vacuumReady(Backend& b);  // before a pick: off, or why no pick may start
-  void stopCarrying(Backend& b, const VacuumContext& ctx, Status& s);
+  void stopCarrying(Backend& b, Status& s);
 
   std::shared_ptr<const RobotModel> model_;
   ControllerConfig cfg_;
@@ -97,6 +99,8 @@ class PickSequencer {
   CollisionChecker collision_;
   SafetyEnvelope safety_;
   VacuumSwitch vacuum_{on_vacuum};
+  // During run(): the backend's simulated world when it has one (a SimBackend), else null.
+  SealObserver* world_ = nullptr;
 };
 
 }  // namespace ur5sc

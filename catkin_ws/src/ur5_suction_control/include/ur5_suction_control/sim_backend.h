@@ -4,6 +4,7 @@
 #pragma once
 #include <functional>
 #include "ur5_suction_control/backend.h"
+#include "ur5_suction_control/seal_observer.h"
 
 namespace ur5sc {
 
@@ -33,19 +34,22 @@ struct SimConfig {
   double decay_tau = 0.05;
 };
 
-class SimBackend : public Backend {
+// The oracle's side of a pick (SealObserver) belongs to the simulated world, here.
+class SimBackend : public Backend, public SealObserver {
  public:
   SimBackend(const SimConfig& cfg, const JointVector& q0, OracleFn oracle,
              SimStateCallback on_state = nullptr);
   JointVector jointPositions() override { return q_; }
   Status execute(const Trajectory& traj, const ExecOptions& opts) override;
-  Status setVacuum(bool on, const VacuumContext& ctx) override;
+  Status setVacuum(bool on) override;
   double vacuumPressure() override { return pressure_; }
   void wait(double seconds) override;
   double now() override { return t_; }
   double pollPeriod() const override { return cfg_.dt; }
   std::string diagnosis() override;
-  std::string sealVerdictCause() override { return answer_.ok ? answer_.cause : ""; }
+  void contactMade(const VacuumContext& ctx) override { contact_ = ctx; }
+  void liftStarts() override;
+  std::string sealVerdictCause() const override { return answer_.ok ? answer_.cause : ""; }
   void setJoints(const JointVector& q) { q_ = q; qd_.setZero(); }
   bool vacuumOn() const { return vacuum_on_; }
 
@@ -59,6 +63,7 @@ class SimBackend : public Backend {
   bool vacuum_on_ = false;
   bool have_answer_ = false;
   OracleAnswer answer_;
+  VacuumContext contact_;      // the last contact made: what the oracle is asked about
   double lift_start_ = -1.0;   // sim time the lift started, -1 before
   double lost_after_ = -1.0;   // seconds after lift start the seal breaks, -1 never
 };

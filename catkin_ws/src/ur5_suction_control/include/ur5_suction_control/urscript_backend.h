@@ -46,7 +46,7 @@ class UrScriptBackend : public Backend {
   JointVector jointPositions() override;
   StateSample jointState() override;
   Status execute(const Trajectory& traj, const ExecOptions& opts) override;
-  Status setVacuum(bool on, const VacuumContext& ctx) override;
+  Status setVacuum(bool on) override;
   double vacuumPressure() override;
   void wait(double seconds) override;
   double now() override;

@@ -21,10 +21,10 @@ class VacuumSwitch {
   // On. When the backend refuses, the valve may have opened all the same (a link that
   // dropped during the command), so it is switched off again; the backend's failure is
   // returned, its detail saying whether that off was acknowledged.
-  Status on(Backend& b, const VacuumContext& ctx);
+  Status on(Backend& b);
   // Off; when the backend refuses, the state is Unknown and the cause is vacuum_fault.
   // Clears the hold either way (off is meant: no bag is held for any more).
-  Status off(Backend& b, const VacuumContext& ctx);
+  Status off(Backend& b);
   // A carry failed with the bag possibly on the cup: the vacuum stays on and no pick may
   // start until an operator releases it (off()).
   void hold() { held_ = state_ == VacuumState::On; }
@@ -33,7 +33,7 @@ class VacuumSwitch {
   std::string describe() const;  // "off", "on", "on (holding a bag)", "unknown"
 
  private:
-  Status send(Backend& b, bool on, const VacuumContext& ctx);
+  Status send(Backend& b, bool on);
   const std::function<void(bool)>& listener_;
   VacuumState state_ = VacuumState::Off;
   bool held_ = false;
