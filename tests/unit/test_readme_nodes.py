@@ -29,8 +29,8 @@ def nodes_and_sources():
                                  or script.name == "run_session"):
             found[script.name] = [script]
     for cmake in SRC.glob("*/CMakeLists.txt"):
-        for name, source in re.findall(r"add_executable\((\w+)\s+(src/ros/\S+\.cpp)", cmake.read_text()):
-            found[name] = [cmake.parent / source]
+        for name, sources in re.findall(r"add_executable\((\w+)\s+(src/ros/[^)]*)\)", cmake.read_text()):
+            found[name] = [cmake.parent / f for f in sources.split() if f.endswith(".cpp")]
     return found
 
 
