@@ -54,3 +54,12 @@ def test_no_function_is_longer_than_the_limit():
     long_functions = [f"{p.relative_to(REPO)}:{line} ({n} lines)" for p in cpp_sources() if "test" not in p.parts
                       for n, line, _ in function_lengths(p) if n > MAX_FUNCTION_LINES]
     assert long_functions == []
+
+
+def test_no_controller_file_is_longer_than_the_limit():
+    """ur5_suction_control's ROS wrapper too (src/ros): every source, header and script."""
+    package = SRC / "ur5_suction_control"
+    files = [p for d in ("src", "include", "scripts") for p in (package / d).rglob("*") if p.is_file()]
+    assert any(p.parent.name == "ros" for p in files), "the controller's wrapper sources were not found"
+    long_files = {str(p.relative_to(REPO)): n for p in files if (n := len(p.read_text().splitlines())) > MAX_CORE_FILE_LINES}
+    assert long_files == {}
