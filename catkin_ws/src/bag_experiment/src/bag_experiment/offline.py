@@ -39,6 +39,8 @@ NO_SEALABLE_PATCH = cause_name(PickCause.NO_SEALABLE_PATCH)
 CLI_ARGS = {method: ["--preset", method] + [a for k, v in scene_parameters(method).items() for a in ("--set", f"{k}={v}")]
             for method in ("yolo_box", "normal_error", "z_error", "ascc", "seal_aware", "seal_aware_fused")}
 MAX_ATTEMPTS = 3
+# The engine's set-up of every worker (bag_experiment.sweep.warm_up) for these units.
+WORKER_SETUP = "bag_experiment.offline:warm_up"
 # Rows of an older perception cache (before seal_aware's candidates carried their
 # validity) are perceived again, and so are rows of another bag shape model.
 CACHE_FORMAT = 2
@@ -129,6 +131,19 @@ def _tools():
     return _Tools()
 
 
+def warm_up():
+    """A worker's one-time set-up, run by the engine before its first unit: open3d (bag_sim's
+    ray caster, imported on first use) and the detector's torch are imported."""
+    import open3d  # noqa: F401
+    import torch  # noqa: F401
+
+
+def unit_cost(unit):
+    """Sortable estimate of a unit's run time: its scenes to perceive (rendering and grasp_cli
+    take most of a scene's time), then its scenes (judging)."""
+    return sum("perception" not in s for s in unit["scenes"]), len(unit["scenes"])
+
+
 def run_unit(unit):
     """The offline work unit, a pure function of `unit`: each of its scenes is perceived
     (render through the scene's camera under unit["camera_pose_model"], every strategy; skipped
@@ -190,7 +205,7 @@ def offline_sweep(engine, trials, cache_path, methods, judge_jobs, folder, label
                 f.write(json.dumps(row) + "\n")
 
     results = run_sweep(engine, run_unit, units, Path(folder) / digest([methods, judge_jobs, model, shape]), label,
-                        on_result=merge_perception, ids=ids, log=log)
+                        on_result=merge_perception, ids=ids, log=log, cost=unit_cost)
     rows = usable_rows(cache_path, model, shape)
     verdicts = [v for r in results for v in r["verdicts"]]
     return [rows[t.scene_id] for t in trials], verdicts
