@@ -101,7 +101,8 @@ train: build
 
 bench: build
 	test -d $(DETECTOR_DATA)/test_seed12 || $(ENV) rosrun bag_sim make_dataset --out $(DETECTOR_DATA)/test_seed12 --count 200 --seed 12
-	DETECTOR_TEST=$(DETECTOR_DATA)/test_seed12 CATKIN_DEVEL=$(CATKIN_DEVEL) $(ENV) $(PY) $(REPO)/scripts/bench.py
+	DETECTOR_TEST=$(DETECTOR_DATA)/test_seed12 CATKIN_DEVEL=$(CATKIN_DEVEL) $(ENV) $(PY) $(REPO)/scripts/bench.py \
+	  $(if $(BENCH),--only "$(BENCH)")
 
 # The perception nodelets on a 30 Hz 848x480 stream (CloudReplay in one manager, across
 # processes, and pcl_ros' nodelet chain as the anchor) -> results/bench/stream.md.

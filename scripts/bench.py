@@ -4,6 +4,7 @@
 Each entry runs in sequence on the same machine state so ratios printed by one entry
 compare like with like; medians come from the entry itself.
 """
+import argparse
 import os
 import subprocess
 import sys
@@ -23,11 +24,13 @@ def sim_frames():
     return listing.splitlines()
 
 
-def benches():
-    yield ("perception: C++ core vs Open3D, per stage",
-           [sys.executable, str(SRC / "bag_perception/scripts/bench_perception.py"),
-            "--bench-bin", str(DEVEL / "lib/bag_perception/pipeline_bench"), "--out", str(OUT),
-            "--clouds", *sim_frames()])
+def benches(only=""):
+    """(title, command) of every entry whose title contains `only`."""
+    perception = "perception: C++ core vs Open3D, per stage"
+    if only in perception:  # (its frames are written only when it runs)
+        yield (perception, [sys.executable, str(SRC / "bag_perception/scripts/bench_perception.py"),
+                            "--bench-bin", str(DEVEL / "lib/bag_perception/pipeline_bench"), "--out", str(OUT),
+                            "--clouds", *sim_frames()])
     ik_bench = DEVEL / "lib/ur5_suction_control/ik_bench"
     if ik_bench.exists():
         yield ("ur5_suction_control: IK solve rate and time vs plain KDL",
@@ -41,7 +44,7 @@ def benches():
            [sys.executable, str(SRC / "bag_calibration/scripts/bench_handeye.py"), "--runs", "10", "--poses", "20",
             "--json", str(OUT / "handeye.json"), "--report", str(REPO / "results/reports/bench/handeye.md")])
     yield ("bag_experiment: offline sweep (48-scene ensemble) on 1 vs 2 local Dask workers",
-           [sys.executable, str(SRC / "bag_experiment/scripts/bench_sweep"), "--scenes", "48", "--rounds", "1",
+           [sys.executable, str(SRC / "bag_experiment/scripts/bench_sweep"), "--scenes", "48", "--rounds", "2",
             "--report", str(REPO / "results/reports/bench/sweep.md")])
     render = SRC / "bag_sim/scripts/bench_render.py"
     if render.exists():
@@ -49,9 +52,14 @@ def benches():
 
 
 def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--only", default="", help="run only the entries whose title contains this (make bench BENCH=...)")
+    only = ap.parse_args().only
     OUT.mkdir(parents=True, exist_ok=True)
     failed = []
-    for title, cmd in benches():
+    for title, cmd in benches(only):
+        if only not in title:
+            continue
         print(f"\n=== {title}\n$ {' '.join(cmd)}", flush=True)
         if subprocess.run(cmd).returncode != 0:
             failed.append(title)

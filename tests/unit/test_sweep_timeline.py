@@ -6,7 +6,7 @@ import time
 
 import pytest
 
-from bag_experiment.sweep import DaskEngine, SerialEngine, Timed, run_sweep, timeline_summary
+from bag_experiment.sweep import LOCAL_CLUSTER_CONFIG, DaskEngine, SerialEngine, Timed, run_sweep, timeline_summary
 
 QUIET = dict(log=lambda *_: None)
 
@@ -92,8 +92,14 @@ def test_the_client_holds_only_unfinished_chunks(engine, tmp_path):
     assert engine.scheduler_tasks() == 0
 
 
-def test_the_dashboard_is_named_and_workers_keep_one_thread(engine):
+def worker_config():
+    import dask
+    return {k: dask.config.get(k) for k in LOCAL_CLUSTER_CONFIG}
+
+
+def test_the_dashboard_is_named_and_workers_keep_one_thread_and_slow_ticks(engine):
     assert engine.dashboard().startswith("http://127.0.0.1:")
+    assert list(engine.client.run(worker_config).values()) == [LOCAL_CLUSTER_CONFIG] * 2
     assert len(engine.threads) == 2
     assert all(set(t.values()) == {"1"} and len(t) == 3 for t in engine.threads.values())
 

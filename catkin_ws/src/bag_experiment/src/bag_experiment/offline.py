@@ -133,9 +133,9 @@ def _tools():
 
 def warm_up():
     """A worker's one-time set-up, run by the engine before its first unit: open3d (bag_sim's
-    ray caster, imported on first use) and the detector's torch are imported."""
+    ray caster, imported on first use; every unit needs it). The detector (torch) is loaded by
+    the first unit that perceives, as a rerun on a full cache never needs it."""
     import open3d  # noqa: F401
-    import torch  # noqa: F401
 
 
 def unit_cost(unit):

@@ -39,6 +39,12 @@ SCHEDULER_ENV = "BAGPICK_DASK_SCHEDULER"
 # meshes and frames); the nanny restarts a worker that passes it.
 WORKER_MEMORY_LIMIT = "4GiB"
 CHUNKS_PER_SWEEP, MAX_CHUNK = 64, 8
+# A LocalCluster's periodic work, slowed: the event loops' 20 ms tick, the workers' 10 ms stack
+# sampling (the dashboard's profile page) and the nannies' 100 ms memory polls took ~3 % of a
+# core in the client and ~2 % in each worker (measured on an idle 2-worker cluster; ~1 % and
+# ~0.4 % with these), CPU that two workers on two cores take from their tasks.
+LOCAL_CLUSTER_CONFIG = {"distributed.admin.tick.interval": "1s", "distributed.worker.profile.enabled": False,
+                        "distributed.worker.memory.monitor-interval": "1s"}
 
 
 def peak_rss_mib():
@@ -104,12 +110,14 @@ class DaskEngine:
     """A distributed client on a new LocalCluster of `workers` processes, or on `scheduler`."""
 
     def __init__(self, scheduler=None, workers=None, preload=(), log=print):
+        import dask
         from dask.distributed import Client, LocalCluster
         self.cluster, self.timeline, self.sweeps = None, [], []
         if scheduler:
             self.client = Client(scheduler, timeout=30)
             self.client.wait_for_workers(1, timeout=60)
         else:
+            dask.config.set(LOCAL_CLUSTER_CONFIG)  # (the nannies pass this process's config to their workers)
             self.cluster = LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=True,
                                         host="127.0.0.1", memory_limit=WORKER_MEMORY_LIMIT,
                                         dashboard_address="127.0.0.1:0")
