@@ -102,6 +102,9 @@ class SerialEngine:
     def peak_rss_mib(self):
         return {"this process": peak_rss_mib()}
 
+    def worker_threads(self):
+        return {"this process": thread_limits()}
+
     def close(self):
         pass
 
@@ -164,6 +167,10 @@ class DaskEngine:
 
     def peak_rss_mib(self):
         return self.client.run(peak_rss_mib)
+
+    def worker_threads(self):
+        """thread_limits() of every worker (torch's appears once a unit has loaded it)."""
+        return self.client.run(thread_limits)
 
     def close(self):
         self.client.close()
