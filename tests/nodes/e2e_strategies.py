@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
-"""rostest node: two simulated scenes through the real nodes, every paper strategy, and
-seal_aware with seal feedback (its ranked candidates' tool poses through pick_ranked)."""
+"""rostest node: two simulated scenes through the real nodes, every perception the session
+shares (the method files with reads: shared), each through its method with the most seal
+attempts: the paper's four, and seal_aware with seal feedback (its ranked candidates' tool
+poses through pick_ranked)."""
 import json
 import math
 import os
@@ -12,7 +14,8 @@ import rospy
 import rostest
 from bag_msgs.msg import PickResult
 
-from bag_experiment.grid import PAPER_METHODS, PAPER_STRATEGIES, Trial
+from bag_experiment.grid import Trial
+from bag_experiment.methods import experiment_methods, method_table
 from bag_experiment.ros_driver import TrialDriver
 from bag_experiment.session import STRATEGY_NODES
 
@@ -20,8 +23,20 @@ from bag_experiment.session import STRATEGY_NODES
 NAMED_CAUSES = {"invalid_input", "outside_workspace", "below_table", "unreachable", "singular", "collision",
                 "discontinuity", "speed_limit", "no_seal", "timeout", "seal_lost", "backend_error", "busy"}
 SCENES = [Trial("small", 0.0, 0.0, False, 424242), Trial("big", 90.0, 20.0, False, 434343)]
-STRATEGIES = PAPER_STRATEGIES + ("seal_aware",)
-METHODS = dict(PAPER_METHODS, **{"seal_aware+feedback": ("seal_aware", 3)})
+
+
+def most_attempts_per_perception(methods):
+    """The method with the most seal attempts of each perception, in report order."""
+    best = {}
+    for m in methods:
+        if m.perception not in best or m.seal_attempts > best[m.perception].seal_attempts:
+            best[m.perception] = m
+    return [m for m in methods if best[m.perception] is m]
+
+
+METHODS = method_table(most_attempts_per_perception([m for m in experiment_methods() if m.reads == "shared"]))
+STRATEGIES = list(dict.fromkeys(perception for perception, _ in METHODS.values()))
+FEEDBACK = [(perception, attempts) for perception, attempts in METHODS.values() if attempts > 1]
 
 
 def rotation(q):
@@ -36,6 +51,20 @@ def position(p):
 
 
 class EndToEnd(unittest.TestCase):
+    def check_ranked_pick(self, candidates, attempts, request, response):
+        self.assertEqual(request["max_seal_attempts"], attempts)
+        self.assertEqual([g.pose for g in request["grasps"]], [c.tool_pose for c in candidates.candidates])
+        self.assertGreaterEqual(len(response.attempts), 1, response.result.detail)
+        self.assertEqual([a.grasp_index for a in response.attempts], list(range(len(response.attempts))))
+        for a in response.attempts:
+            c = candidates.candidates[a.grasp_index]
+            self.assertEqual(a.grasp_pose.header.frame_id, "base_link")
+            np.testing.assert_allclose(position(a.grasp_pose.pose.position), position(c.tool_pose.position),
+                                       atol=1e-9)
+            tool = rotation(a.grasp_pose.pose.orientation)
+            np.testing.assert_allclose(tool, rotation(c.tool_pose.orientation), atol=1e-9)
+            np.testing.assert_allclose(tool[:, 2], -position(c.normal), atol=1e-5)  # +z into the surface
+
     def test_every_strategy_picks_through_the_nodes(self):
         published = []
         lock = threading.Lock()
@@ -55,6 +84,7 @@ class EndToEnd(unittest.TestCase):
             return response
 
         driver.pick_ranked = record_ranked
+        self.assertTrue(FEEDBACK, "no shared method with seal feedback among the method files")
         self.assertTrue(driver.wait_for_subscribers(90.0), "perception/detector never subscribed to the camera")
         rospy.sleep(1.0)
         latencies = {}
@@ -79,25 +109,13 @@ class EndToEnd(unittest.TestCase):
                     self.assertGreater(row["cycle_time_s"], 0.0)
                 else:
                     self.assertIn(row["cause"], NAMED_CAUSES, row["detail"])
-            # Seal feedback: the controller got seal_aware's ranked candidates as their
-            # carried tool poses, tried in rank order from the first.
-            self.assertEqual(len(ranked_calls), calls_before + 1, f"{trial.scene_id}: no pick_ranked call")
-            request, response = ranked_calls[-1]
-            _, candidates, _ = extra["answers"]["seal_aware"]
-            self.assertEqual(request["max_seal_attempts"], 3)
-            self.assertEqual([g.pose for g in request["grasps"]], [c.tool_pose for c in candidates.candidates])
-            self.assertGreaterEqual(len(response.attempts), 1, response.result.detail)
-            self.assertEqual([a.grasp_index for a in response.attempts], list(range(len(response.attempts))))
-            for a in response.attempts:
-                c = candidates.candidates[a.grasp_index]
-                self.assertEqual(a.grasp_pose.header.frame_id, "base_link")
-                np.testing.assert_allclose(position(a.grasp_pose.pose.position), position(c.tool_pose.position),
-                                           atol=1e-9)
-                tool = rotation(a.grasp_pose.pose.orientation)
-                np.testing.assert_allclose(tool, rotation(c.tool_pose.orientation), atol=1e-9)
-                np.testing.assert_allclose(tool[:, 2], -position(c.normal), atol=1e-5)  # +z into the surface
-            print(f"{trial.scene_id}: seal feedback over {len(candidates.candidates)} candidates, "
-                  f"{len(response.attempts)} tried, success {response.result.success} {response.result.cause}")
+            # Seal feedback: each method with several attempts handed the controller its ranked
+            # candidates as their carried tool poses, tried in rank order from the first.
+            self.assertEqual(len(ranked_calls), calls_before + len(FEEDBACK), f"{trial.scene_id}: pick_ranked calls")
+            for (perception, attempts), (request, response) in zip(FEEDBACK, ranked_calls[calls_before:]):
+                self.check_ranked_pick(extra["answers"][perception][1], attempts, request, response)
+                print(f"{trial.scene_id}: seal feedback over {len(request['grasps'])} candidates, "
+                      f"{len(response.attempts)} tried, success {response.result.success} {response.result.cause}")
         rospy.sleep(1.0)
         with lock:
             self.assertGreaterEqual(len(published), len(SCENES) * len(METHODS),

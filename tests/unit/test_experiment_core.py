@@ -4,7 +4,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from bag_experiment.grid import PAPER_STRATEGIES, paper_grid, quick_grid
+from bag_experiment.grid import paper_grid, quick_grid
+from bag_experiment.methods import experiment_methods
 from bag_experiment.report import causes_markdown, oracle_cause, table2_markdown, tally
 from bag_experiment.stats import wilson_interval
 
@@ -14,7 +15,7 @@ def test_paper_protocol_counts():
     assert len(scenes) == 116                      # 58 per size
     assert sum(t.size == "small" for t in scenes) == 58
     assert sum(t.random for t in scenes) == 20     # 10 random per size
-    assert len(scenes) * len(PAPER_STRATEGIES) == 464
+    assert len(scenes) * len(experiment_methods("paper")) == 464
     cell = [t for t in scenes if t.size == "big" and not t.random and t.tilt_deg == 20 and t.orientation_deg == 90]
     assert len(cell) == 3
 
@@ -188,8 +189,8 @@ def test_offline_counts_no_sealable_patch_and_retries_valid_candidates_only(monk
 
 
 def test_the_experiment_declares_its_scenes_bags_for_the_methods_that_predict_the_seal():
-    from bag_experiment.offline import CLI_ARGS
-    from bag_experiment.presets import predicts_seal
-    assert predicts_seal("seal_aware") and predicts_seal("seal_aware_fused") and not predicts_seal("ascc")
-    assert CLI_ARGS["seal_aware"] == ["--preset", "seal_aware", "--set", "seal_bag_priors=1"]
-    assert CLI_ARGS["ascc"] == ["--preset", "ascc"]
+    from bag_experiment.offline import cli_args
+    from bag_experiment.presets import method_named, predicts_seal
+    assert predicts_seal("seal_aware") and predicts_seal("seal_aware+fusion") and not predicts_seal("ascc")
+    assert cli_args("seal_aware") == ["--preset", str(method_named("seal_aware").path), "--set", "seal_bag_priors=1"]
+    assert cli_args("ascc") == ["--preset", str(method_named("ascc").path)]

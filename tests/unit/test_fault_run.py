@@ -9,10 +9,11 @@ from bag_experiment.fault_driver import BoundedProxy, CallTimeout, FaultTolerant
 
 from bag_experiment.faults import (FAULT_FIELDS, Fault, account, fault_report, fault_schedule, fault_windows,
                                    name_cause, read_rows, required_nodes, write_rows)
-from bag_experiment.grid import BEYOND_METHODS, PAPER_METHODS, check_purpose, purpose_base, quick_grid
+from bag_experiment.grid import check_purpose, purpose_base, quick_grid
+from bag_experiment.methods import experiment_methods, method_table
 from bag_experiment.session import Session, session_commands
 
-METHODS = dict(PAPER_METHODS, **BEYOND_METHODS)
+METHODS = method_table(experiment_methods())
 
 
 def test_schedule_spreads_one_fault_per_node_inside_the_grid():

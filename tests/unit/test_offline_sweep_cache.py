@@ -28,7 +28,7 @@ def oblique_trials(n):
 
 def cached(trial, **fields):
     row = dict(trial.as_dict(), scene_id=trial.scene_id, format=offline.CACHE_FORMAT, camera_pose_model="fixed",
-               bag_shape_model=offline.bag_shape_model(), perception={"cached": True})
+               bag_shape_model=offline.bag_shape_model(), perception={"z_error": "cached"})
     row.update(fields)
     return row
 
@@ -45,7 +45,7 @@ def fake_unit(monkeypatch):
     def run_unit(unit):
         seen.append(unit)
         perceived = [dict(e, format=offline.CACHE_FORMAT, camera_pose_model=unit["camera_pose_model"],
-                          bag_shape_model=unit["bag_shape_model"], perception={"new": True})
+                          bag_shape_model=unit["bag_shape_model"], perception={"z_error": "new"})
                      for e in unit["scenes"] if "perception" not in e]
         return {"perceived": perceived, "verdicts": [[{}] for _ in unit["scenes"]]}
 
@@ -64,7 +64,7 @@ def test_only_rows_of_this_format_and_bag_shape_are_reused(tmp_path, fake_unit):
                                            "test", log=lambda *_: None)
     came_cached = [e["scene_id"] for u in fake_unit for e in u["scenes"] if "perception" in e]
     assert came_cached == [current.scene_id]
-    assert [r["perception"] for r in rows] == [{"cached": True}, {"new": True}, {"new": True}, {"new": True}]
+    assert [r["perception"] for r in rows] == [{"z_error": v} for v in ("cached", "new", "new", "new")]
     assert len(verdicts) == 4
     assert all(u["camera_pose_model"] == "fixed" and u["bag_shape_model"] == offline.bag_shape_model()
                for u in fake_unit)
@@ -81,14 +81,14 @@ def test_a_cache_of_another_camera_pose_model_is_refused(tmp_path, fake_unit):
     assert fake_unit == []  # refused before any unit ran
     rows, _ = offline.offline_sweep(SerialEngine(), [trial], cache, METHODS, JOBS, tmp_path / "sweeps", "test",
                                     camera_pose_model="drawn", log=lambda *_: None)
-    assert rows[0]["perception"] == {"cached": True}
+    assert rows[0]["perception"] == {"z_error": "cached"}
 
 
 def test_a_unit_perceives_and_judges_each_scene_through_its_own_camera(monkeypatch):
     new, old = oblique_trials(2)
     perceived_by, judged_by = [], []
 
-    def perceive_trial(trial, strategies, cli, detector, cam, workdir):
+    def perceive_trial(trial, plan, cli, detector, cam, workdir):
         perceived_by.append(cam.T_base_opt)
         return {"z_error": {"error": "not rendered here"}}
 
@@ -101,7 +101,7 @@ def test_a_unit_perceives_and_judges_each_scene_through_its_own_camera(monkeypat
     monkeypatch.setattr(offline, "judge_row", judge_row)
     monkeypatch.setattr(offline, "build_scene", lambda spec: SimpleNamespace(spec=spec))
     unit = dict(scenes=[dict(new.as_dict(), scene_id=new.scene_id), cached(old, camera_pose_model="drawn")],
-                methods=METHODS, judge=JOBS, camera_pose_model="drawn", bag_shape_model=offline.bag_shape_model())
+                methods=METHODS, perceptions=offline.perception_plan(METHODS), judge=JOBS, camera_pose_model="drawn", bag_shape_model=offline.bag_shape_model())
     result = offline.run_unit(unit)
     drawn = [scene_extrinsics(scene_spec(t)["seed"], "drawn")["T_base_opt"] for t in (new, old)]
     assert len(perceived_by) == 1 and np.array_equal(perceived_by[0], drawn[0])
@@ -111,3 +111,14 @@ def test_a_unit_perceives_and_judges_each_scene_through_its_own_camera(monkeypat
     row, = result["perceived"]
     assert (row["format"], row["camera_pose_model"], row["bag_shape_model"]) == \
         (offline.CACHE_FORMAT, "drawn", offline.bag_shape_model())
+
+
+def test_a_cached_row_without_a_perception_asked_for_is_perceived_again(tmp_path, fake_unit):
+    has_it, lacks_it = oblique_trials(2)
+    cache = tmp_path / "perception.jsonl"
+    write_cache(cache, [cached(has_it), cached(lacks_it, perception={"normal_error": "cached"})])
+    rows, _ = offline.offline_sweep(SerialEngine(), [has_it, lacks_it], cache, METHODS, JOBS, tmp_path / "sweeps",
+                                    "test", log=lambda *_: None)
+    came_cached = [e["scene_id"] for u in fake_unit for e in u["scenes"] if "perception" in e]
+    assert came_cached == [has_it.scene_id]
+    assert [r["perception"] for r in rows] == [{"z_error": "cached"}, {"z_error": "new"}]

@@ -17,6 +17,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
+# The method descriptions' Python loader (src/bag_perception/methods.py).
+catkin_python_setup()
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES bag_perception_core bag_perception_nodelets

@@ -26,6 +26,7 @@
   <depend>libpng-dev</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
+  <exec_depend>python3-yaml</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>bag_sim</test_depend>
   <test_depend>gtest</test_depend>

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <future>
 
@@ -38,8 +39,8 @@ bool contains(const std::string& text, const std::string& part) { return text.fi
 
 TEST(Presets, EveryShippedPresetLoadsAndBuildsAPipelineOfItsStrategy) {
   const std::vector<std::string> names = bp::listPresets(bp::defaultPresetDirectory());
-  ASSERT_EQ(names, (std::vector<std::string>{"ascc", "normal_error", "seal_aware", "seal_aware_fused", "yolo_box",
-                                             "z_error"}));
+  ASSERT_EQ(names, (std::vector<std::string>{"ascc", "normal_error", "seal_aware", "seal_aware+feedback",
+                                             "seal_aware+fusion", "seal_aware+fusion+feedback", "yolo_box", "z_error"}));
   for (const auto& name : names) {
     const bp::PerceptionPipeline pipeline(fromPreset(name));
     EXPECT_EQ(name.rfind(bp::toString(pipeline.strategy()), 0), 0u) << name;
@@ -54,8 +55,55 @@ TEST(Presets, PaperPresetsKeepThePaperDefaultsAndSealAwareReadsEveryVoxel) {
   }
   EXPECT_EQ(fromPreset("seal_aware").preprocess.keep_nearest_fraction, 1.0);
   EXPECT_EQ(fromPreset("seal_aware").fusion.frames, 1);
-  EXPECT_EQ(fromPreset("seal_aware_fused").preprocess.keep_nearest_fraction, 1.0);
-  EXPECT_EQ(fromPreset("seal_aware_fused").fusion.frames, 5);
+  EXPECT_EQ(fromPreset("seal_aware+fusion").preprocess.keep_nearest_fraction, 1.0);
+  EXPECT_EQ(fromPreset("seal_aware+fusion").fusion.frames, 5);
+}
+
+TEST(Presets, AMethodThatOnlyChangesSealAttemptsTakesItsPerceptionFromAnother) {
+  for (const auto& [method, perception] : {std::pair<std::string, std::string>{"seal_aware+feedback", "seal_aware"},
+                                          {"seal_aware+fusion+feedback", "seal_aware+fusion"}}) {
+    const bp::PipelineConfig a = fromPreset(method), b = fromPreset(perception);
+    EXPECT_EQ(a.grasp.strategy, b.grasp.strategy) << method;
+    EXPECT_EQ(a.preprocess.keep_nearest_fraction, b.preprocess.keep_nearest_fraction) << method;
+    EXPECT_EQ(a.fusion.frames, b.fusion.frames) << method;
+  }
+  EXPECT_EQ(fromPreset("seal_aware+fusion+feedback").fusion.frames, 5);
+}
+
+TEST(Presets, MethodMetadataIsCheckedAndSetsNoParameter) {
+  bp::PipelineConfig config;
+  ASSERT_EQ(bp::applyPresetText("label: SA+FU\ngroup: beyond\norder: 7\nseal_attempts: 3\nreads: own\n", "t", &config), "");
+  const bp::PipelineConfig defaults;
+  EXPECT_EQ(config.grasp.strategy, defaults.grasp.strategy);
+  EXPECT_EQ(config.fusion.frames, defaults.fusion.frames);
+  EXPECT_TRUE(contains(applyText("group: ours"), "group must be paper | beyond, got 'ours' (line 1)"));
+  EXPECT_TRUE(contains(applyText("reads: all"), "reads must be shared | own, got 'all'"));
+  EXPECT_TRUE(contains(applyText("seal_attempts: 0"), "seal_attempts must be an integer >= 1, got '0'"));
+  EXPECT_TRUE(contains(applyText("order: 1.5"), "order must be an integer >= 1"));
+  EXPECT_TRUE(contains(applyText("label: [a, b]"), "label must be a single value"));
+}
+
+TEST(Presets, PerceptionOfIsRefusedWithPerceptionKeysOrAChainOrAMissingFile) {
+  const std::string dir = ::testing::TempDir() + "/perception_of";
+  std::filesystem::create_directories(dir);
+  const auto put = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name + ".yaml") << text;
+    return dir + "/" + name + ".yaml";
+  };
+  put("base", "strategy: ascc\nquery_radius: 0.03\n");
+  bp::PipelineConfig config;
+  ASSERT_EQ(bp::applyPresetFile(put("more", "seal_attempts: 3\nperception_of: base\n"), &config), "");
+  EXPECT_EQ(config.grasp.strategy, bp::Strategy::kAscc);
+  EXPECT_DOUBLE_EQ(config.grasp.scoring.query_radius, 0.03);
+  EXPECT_TRUE(contains(bp::applyPresetFile(put("mixed", "perception_of: base\nquery_radius: 0.02\n"), &config),
+                       "key 'query_radius' given with perception_of (the perception is base's) (line 2)"));
+  EXPECT_TRUE(contains(bp::applyPresetFile(put("chain", "perception_of: more\n"), &config),
+                       "perception_of names more, which takes its perception from another method"));
+  EXPECT_TRUE(contains(bp::applyPresetFile(put("none", "perception_of: nothing\n"), &config),
+                       "perception_of " + dir + "/nothing.yaml: cannot be read"));
+  put("broken", "strategy: best\n");
+  EXPECT_TRUE(contains(bp::applyPresetFile(put("on_broken", "perception_of: broken\n"), &config),
+                       "perception_of " + dir + "/broken.yaml: strategy must be"));
 }
 
 TEST(Presets, ANameIsLookedUpInTheDirectoryAndAPathIsKept) {
@@ -221,7 +269,7 @@ TEST(Pipeline, RunEqualsItsStagesCalledInTurn) {
 }
 
 TEST(Pipeline, FusesSeveralFramesAndPassesOneUnchanged) {
-  const bp::PerceptionPipeline pipeline(fromPreset("seal_aware_fused"));
+  const bp::PerceptionPipeline pipeline(fromPreset("seal_aware+fusion"));
   const bp::Cloud::Ptr a = bt::render(bt::Scene(), 1), b = bt::render(bt::Scene(), 2), c = bt::render(bt::Scene(), 3);
   EXPECT_EQ(pipeline.fuse({a}).get(), a.get());
   const bp::Cloud::ConstPtr fused = pipeline.fuse({a, b, c});

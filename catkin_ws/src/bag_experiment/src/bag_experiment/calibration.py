@@ -19,7 +19,7 @@ import numpy as np
 
 from bag_sim.config import with_values
 
-from .grid import PAPER_METHODS
+from .methods import experiment_methods
 from .paper import COLUMNS, TABLE2
 
 HELD_OUT_METHODS = ("normal_error",)
@@ -46,7 +46,7 @@ def cell_rates(rows, verdicts, model="ring"):
     rows, verdicts their judge_row outcomes ({method: {model: (success, ...)}}) in row order."""
     cells = defaultdict(lambda: [0, 0])
     for row, out in zip(rows, verdicts):
-        for method in PAPER_METHODS:
+        for method in (m.name for m in experiment_methods("paper")):
             c = cells[(method, column_of(row))]
             c[0] += int(out[method][model][0])
             c[1] += 1

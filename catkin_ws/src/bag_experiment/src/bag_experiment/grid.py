@@ -1,22 +1,15 @@
-"""The paper's trial protocol ("Bag Orientation-Tilt Angles"): per strategy and bag size,
+"""The paper's trial protocol ("Bag Orientation-Tilt Angles"): per method and bag size,
 4 orientations x 4 tilt angles x 3 trials + 10 random orientation-tilt combinations = 58;
-232 per size over the four strategies, 464 in all.
+232 per size over the paper's four methods, 464 in all (the methods: methods.py).
 
-Strategies are compared on the same scenes (a paired design): trial k of a cell is one
-scene, picked once by every strategy, each pick on the untouched scene.
+Methods are compared on the same scenes (a paired design): trial k of a cell is one
+scene, picked once by every method, each pick on the untouched scene.
 """
 from dataclasses import dataclass, asdict
 
 ORIENTATIONS_DEG = (0, 90, 180, 270)
 TILTS_DEG = (0, 10, 20, 30)
 SIZES = ("small", "big")
-PAPER_STRATEGIES = ("yolo_box", "normal_error", "z_error", "ascc")
-# Beyond the paper: method -> (perception strategy, seal attempts per pick).
-BEYOND_METHODS = {"seal_aware": ("seal_aware", 1), "seal_aware+feedback": ("seal_aware", 3),
-                  "seal_aware+fusion": ("seal_aware_fused", 1), "seal_aware+fusion+feedback": ("seal_aware_fused", 3)}
-PAPER_METHODS = {s: (s, 1) for s in PAPER_STRATEGIES}
-SHORT = {"yolo_box": "YG", "normal_error": "NE", "z_error": "ZE", "ascc": "ASCC", "seal_aware": "SA",
-         "seal_aware+feedback": "SA+FB", "seal_aware+fusion": "SA+FU", "seal_aware+fusion+feedback": "SA+FU+FB"}
 
 
 @dataclass(frozen=True)

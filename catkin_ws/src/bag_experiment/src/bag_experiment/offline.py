@@ -4,8 +4,9 @@ robustness ensemble (physics draws on report seeds).
 
 Perception runs once per scene and is cached: bag_sim renders the D435 frames exactly as
 the trial driver does (frame seeds included), bag_perception's grasp_cli (the core the
-nodelets run) ranks candidates for every strategy, bag_detector_py's YOLO core gives the
-box for yolo_box. The oracle (bag_sim.judge) is then applied as often as needed, with the
+nodelets run) ranks candidates for every perception of the methods (methods.py; methods that
+share a perception are perceived once), bag_detector_py's YOLO core gives the box where the
+strategy reads one. A cached row without a perception asked for is perceived again. The oracle (bag_sim.judge) is then applied as often as needed, with the
 controller's seal feedback over the ranked list for methods with several attempts. What
 this path leaves out is the controller's planning (IK, collision), which `make experiment`
 exercises through the real nodes.
@@ -28,20 +29,35 @@ from bag_sim.io import write_pcd
 from bag_sim.judge import MODELS, SEAL_CAUSES, judge
 from bag_sim.scene import build_scene
 
-from .grid import BEYOND_METHODS, PAPER_METHODS, scene_spec
-from .presets import fusion_frames, scene_parameters
+from .grid import scene_spec
+from .methods import experiment_methods, method_table
+from .presets import method_named, scene_parameters
 from .sweep import chunk_size, chunks, digest, run_sweep
 
 # A frame where seal_aware predicts that no candidate seals (grasp_cli's "cause").
 NO_SEALABLE_PATCH = cause_name(PickCause.NO_SEALABLE_PATCH)
-# Every method on bag_perception's preset of its name, as the nodelets run it (with the
-# experiment's scene parameters on top).
-CLI_ARGS = {method: ["--preset", method] + [a for k, v in scene_parameters(method).items() for a in ("--set", f"{k}={v}")]
-            for method in ("yolo_box", "normal_error", "z_error", "ascc", "seal_aware", "seal_aware_fused")}
+# The strategy that reads a detector box (grasp_cli --box, required).
+BOX_STRATEGY = "yolo_box"
 MAX_ATTEMPTS = 3
 # Rows of an older perception cache (before seal_aware's candidates carried their
 # validity) are perceived again, and so are rows of another bag shape model.
 CACHE_FORMAT = 2
+
+
+def cli_args(perception):
+    """grasp_cli's arguments for perception `perception` (a method's name): its method file, as
+    the nodelets run it, with the experiment's scene parameters on top."""
+    method = method_named(perception)
+    return ["--preset", str(method.path)] + [a for k, v in scene_parameters(perception).items()
+                                             for a in ("--set", f"{k}={v}")]
+
+
+def perception_plan(methods):
+    """{perception name: {"args": grasp_cli arguments, "frames": frames fused, "box": reads a
+    box}} of the perceptions the method table `methods` ({method: (perception, attempts)}) runs."""
+    names = dict.fromkeys(perception for perception, _ in methods.values())
+    return {n: {"args": cli_args(n), "frames": method_named(n).fusion_frames,
+                "box": method_named(n).strategy == BOX_STRATEGY} for n in names}
 
 
 def bag_shape_model():
@@ -76,31 +92,32 @@ def _grasp_cli(cli, args, paths):
     return {"candidates": [[c["position"], c["normal"]] for c in candidates[:MAX_ATTEMPTS]]}
 
 
-def perceive_trial(trial, strategies, cli, detector, cam, workdir):
-    """{strategy: {"candidates": [[position, normal] (camera frame), ...]} or {"error": ...}}."""
+def perceive_trial(trial, plan, cli, detector, cam, workdir):
+    """{perception: {"candidates": [[position, normal] (camera frame), ...]} or {"error": ...}}
+    for every perception of `plan` (perception_plan)."""
     scene = build_scene(scene_spec(trial))
     frames = [render(scene, cam, seed=trial.seed)]
-    if "seal_aware_fused" in strategies:
-        frames += [render(scene, cam, seed=trial.seed * 1000 + i) for i in range(1, fusion_frames("seal_aware_fused"))]
+    frames += [render(scene, cam, seed=trial.seed * 1000 + i)
+               for i in range(1, max([p["frames"] for p in plan.values()] + [1]))]
     paths = []
     for i, f in enumerate(frames):
         paths.append(os.path.join(workdir, "f%d.pcd" % i))
         write_pcd(paths[-1], f.points, f.rgb)
     out = {}
-    for s in strategies:
-        args = list(CLI_ARGS[s])
-        if s == "yolo_box":
+    for name, p in plan.items():
+        args = list(p["args"])
+        if p["box"]:
             boxes = detector.detect_image(frames[0].rgb)
             if not boxes:
-                out[s] = {"error": "no_box"}
+                out[name] = {"error": "no_box"}
                 continue
             b = boxes[0]
             args += ["--box", "%d,%d,%d,%d" % (b["xmin"], b["ymin"], b["xmax"], b["ymax"])]
-        out[s] = _grasp_cli(cli, args, paths if s == "seal_aware_fused" else paths[:1])
+        out[name] = _grasp_cli(cli, args, paths[:p["frames"]])
     return out
 
 
-def perceive_row(trial, tools, camera_pose_model, shape):
+def perceive_row(trial, tools, camera_pose_model, shape, plan):
     """The perception cache's row of one scene (a Trial's fields, its scene_id, the cache format,
     the camera pose and bag shape models it was perceived under, perception), seen by the
     scene's own camera (camera_pose.scene_camera under `camera_pose_model`)."""
@@ -108,7 +125,7 @@ def perceive_row(trial, tools, camera_pose_model, shape):
     with tempfile.TemporaryDirectory(prefix="offline_") as tmp:
         return dict(trial.as_dict(), scene_id=trial.scene_id, format=CACHE_FORMAT, camera_pose_model=camera_pose_model,
                     bag_shape_model=shape,
-                    perception=perceive_trial(trial, list(CLI_ARGS), tools.grasp_cli, tools.detector(), cam, tmp))
+                    perception=perceive_trial(trial, plan, tools.grasp_cli, tools.detector(), cam, tmp))
 
 
 class _Tools:
@@ -131,8 +148,8 @@ def _tools():
 
 def run_unit(unit):
     """The offline work unit, a pure function of `unit`: each of its scenes is perceived
-    (render through the scene's camera under unit["camera_pose_model"], every strategy; skipped
-    where the scene carries its cached `perception`), built once, and judged through the camera
+    (render through the scene's camera under unit["camera_pose_model"], every perception of
+    unit["perceptions"] (perception_plan); skipped where the scene carries its cached `perception`), built once, and judged through the camera
     that perceived it under every job of unit["judge"] ({"physics", "models"}) for
     unit["methods"]. Returns {"perceived": the new cache rows, "verdicts": per scene, per job,
     judge_row's {method: {model: [success, cause, attempts]}}}."""
@@ -141,7 +158,8 @@ def run_unit(unit):
     for entry in unit["scenes"]:
         row = entry
         if "perception" not in entry:
-            row = perceive_row(trial_of(entry), tools, unit["camera_pose_model"], unit["bag_shape_model"])
+            row = perceive_row(trial_of(entry), tools, unit["camera_pose_model"], unit["bag_shape_model"],
+                               unit["perceptions"])
             perceived.append(row)
         scene = build_scene(scene_spec_of(row))
         cam = row_camera(row, scene.spec)
@@ -153,12 +171,14 @@ def run_unit(unit):
     return {"perceived": perceived, "verdicts": verdicts}
 
 
-def usable_rows(path, camera_pose_model, shape):
-    """{scene_id: row} of the JSONL cache `path` that this code reuses: rows of CACHE_FORMAT
-    and of bag shape model `shape` (others are perceived again; a later row of a scene wins).
-    A cache perceived under another camera pose model is refused."""
+def usable_rows(path, camera_pose_model, shape, perceptions=()):
+    """{scene_id: row} of the JSONL cache `path` that this code reuses: rows of CACHE_FORMAT,
+    of bag shape model `shape` and holding every one of `perceptions` (others are perceived
+    again; a later row of a scene wins). A cache perceived under another camera pose model is
+    refused."""
     rows = {r["scene_id"]: r for r in read_cache(path)
-            if r.get("format") == CACHE_FORMAT and r.get("bag_shape_model", "legacy") == shape}
+            if r.get("format") == CACHE_FORMAT and r.get("bag_shape_model", "legacy") == shape
+            and all(p in r.get("perception", {}) for p in perceptions)}
     other = {row_pose_model(r) for r in rows.values()} - {camera_pose_model}
     if other:
         raise ValueError("%s holds perception under camera pose model %s, not %s: use another cache"
@@ -167,7 +187,8 @@ def usable_rows(path, camera_pose_model, shape):
 
 
 def offline_sweep(engine, trials, cache_path, methods, judge_jobs, folder, label, camera_pose_model=None, log=print):
-    """run_unit over `trials` in chunks on `engine`: (cache rows of the trials, verdicts per
+    """run_unit over `trials` in chunks on `engine` for the method table `methods` ({method:
+    (perception, seal attempts)}, methods.method_table): (cache rows of the trials, verdicts per
     trial per job), both in trial order. Each scene is perceived by its own camera under
     `camera_pose_model` (default physics.yaml's), recorded in its row. Scenes in the JSONL cache
     `cache_path` (usable_rows) are only judged; rows perceived by the units are appended to it
@@ -176,12 +197,13 @@ def offline_sweep(engine, trials, cache_path, methods, judge_jobs, folder, label
     model, shape = pose_model(override=camera_pose_model), bag_shape_model()
     cache_path = Path(cache_path)
     cache_path.parent.mkdir(parents=True, exist_ok=True)
-    cached = usable_rows(cache_path, model, shape)
+    plan = perception_plan(methods)
+    cached = usable_rows(cache_path, model, shape, plan)
     entries = [cached.get(t.scene_id) or dict(t.as_dict(), scene_id=t.scene_id) for t in trials]
     methods = {m: list(v) for m, v in methods.items()}
     size = chunk_size(len(entries))
-    units = [dict(scenes=c, methods=methods, judge=judge_jobs, camera_pose_model=model, bag_shape_model=shape)
-             for c in chunks(entries, size)]
+    units = [dict(scenes=c, methods=methods, perceptions=plan, judge=judge_jobs, camera_pose_model=model,
+                  bag_shape_model=shape) for c in chunks(entries, size)]
     ids = [[e["scene_id"] for e in c] for c in chunks(entries, size)]
 
     def merge_perception(result):
@@ -191,7 +213,7 @@ def offline_sweep(engine, trials, cache_path, methods, judge_jobs, folder, label
 
     results = run_sweep(engine, run_unit, units, Path(folder) / digest([methods, judge_jobs, model, shape]), label,
                         on_result=merge_perception, ids=ids, log=log)
-    rows = usable_rows(cache_path, model, shape)
+    rows = usable_rows(cache_path, model, shape, plan)
     verdicts = [v for r in results for v in r["verdicts"]]
     return [rows[t.scene_id] for t in trials], verdicts
 
@@ -224,12 +246,12 @@ def _to_base(cam, candidate):
 def judge_row(row, physics, methods=None, models=MODELS, cam=None, scene=None):
     """Outcome of every method on one cached scene under `physics`: {method: {model: (success,
     cause, attempts)}}. Each model runs the controller's seal feedback on its own verdicts."""
-    methods = methods or dict(PAPER_METHODS, **BEYOND_METHODS)
+    methods = methods or method_table(experiment_methods())
     scene = scene or build_scene(scene_spec_of(row))
     cam = cam or row_camera(row, scene.spec)
     out = {}
-    for method, (strategy, attempts) in methods.items():
-        perception = row["perception"].get(strategy, {"error": "not perceived"})
+    for method, (perception_name, attempts) in methods.items():
+        perception = row["perception"].get(perception_name, {"error": "not perceived"})
         if "error" in perception or not perception.get("candidates"):
             cause = NO_SEALABLE_PATCH if perception.get("error") == NO_SEALABLE_PATCH else "no_grasp"
             out[method] = {m: (False, cause, 0) for m in models}

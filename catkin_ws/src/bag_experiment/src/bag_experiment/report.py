@@ -4,7 +4,8 @@ import csv
 from collections import Counter, defaultdict
 from pathlib import Path
 
-from .grid import SHORT, SIZES, TILTS_DEG
+from .grid import SIZES, TILTS_DEG
+from .methods import label, report_order
 from .paper import COLUMNS, TABLE2, paper_rate_by_size
 from .stats import rate_text, wilson_interval
 
@@ -81,7 +82,7 @@ def agreement_markdown(rows, first="ring", second="lip"):
         agree = sum(a[0] == b[0] for a, b in pairs)
         first_only = Counter(b[1] or "?" for a, b in pairs if a[0] and not b[0])
         second_only = Counter(a[1] or "?" for a, b in pairs if b[0] and not a[0])
-        lines.append(f"| {SHORT.get(s, s)} | {len(sub)} | {100.0 * agree / len(sub):.1f} | {sum(first_only.values())}"
+        lines.append(f"| {label(s)} | {len(sub)} | {100.0 * agree / len(sub):.1f} | {sum(first_only.values())}"
                      f" ({fmt(first_only)}) | {sum(second_only.values())} ({fmt(second_only)}) |")
     total = [r for r in rows if _judged(r, (first, second))]
     if total:
@@ -102,7 +103,7 @@ def pairwise_markdown(rows, models=("ring",) + OTHER_MODELS):
     pairs = [(a, b) for i, a in enumerate(models) for b in models[i + 1:]]
     lines = ["| method | trials | " + " | ".join(f"{a}–{b} (%)" for a, b in pairs) + " |",
              "|---|---:|" + "---:|" * len(pairs)]
-    groups = [(SHORT.get(s, s), [r for r in rows if r["strategy"] == s]) for s in strategies_in(rows)] + [("all", rows)]
+    groups = [(label(s), [r for r in rows if r["strategy"] == s]) for s in strategies_in(rows)] + [("all", rows)]
     for name, sub in groups:
         agree = pairwise_agreement(sub, models)
         n = next(iter(agree.values()))[1] if agree else 0
@@ -142,7 +143,8 @@ def tally(rows):
 
 
 def strategies_in(rows):
-    order = list(SHORT) + sorted({r["strategy"] for r in rows} - set(SHORT))
+    known = report_order()
+    order = known + sorted({r["strategy"] for r in rows} - set(known))
     present = {r["strategy"] for r in rows}
     return [s for s in order if s in present]
 
@@ -153,9 +155,9 @@ def table2_markdown(rows):
     lines = ["| method | " + " | ".join(head) + " |", "|---|" + "---:|" * len(head)]
     for s in strategies_in(rows):
         vals = [rate_text(*cells[s][c]) for c in COLUMNS] + [rate_text(*cells[s][("all", "all")])]
-        lines.append(f"| {SHORT.get(s, s)} (ours) | " + " | ".join(vals) + " |")
+        lines.append(f"| {label(s)} (ours) | " + " | ".join(vals) + " |")
         if s in TABLE2:
-            lines.append(f"| {SHORT[s]} (paper) | " + " | ".join(f"{v:.1f}" for v in TABLE2[s]) + " |")
+            lines.append(f"| {label(s)} (paper) | " + " | ".join(f"{v:.1f}" for v in TABLE2[s]) + " |")
     return "\n".join(lines)
 
 
@@ -170,7 +172,7 @@ def causes_markdown(rows):
     totals = Counter(r["strategy"] for r in rows)
     for s in strategies_in(rows):
         counter = by_strategy[s]
-        lines.append(f"| {SHORT.get(s, s)} | {totals[s]} | {sum(counter.values())} | " +
+        lines.append(f"| {label(s)} | {totals[s]} | {sum(counter.values())} | " +
                      " | ".join(str(counter.get(c, 0)) for c in causes) + " |")
     return "\n".join(lines)
 
@@ -182,7 +184,7 @@ def timing_markdown(rows):
     for s in strategies_in(rows):
         lat = [float(r["perception_latency_ms"]) for r in rows if r["strategy"] == s and r["perception_latency_ms"] not in ("", None)]
         cyc = [float(r["cycle_time_s"]) for r in rows if r["strategy"] == s and r["success"] and r["cycle_time_s"] not in ("", None)]
-        lines.append(f"| {SHORT.get(s, s)} | {np.median(lat) if lat else float('nan'):.0f} | "
+        lines.append(f"| {label(s)} | {np.median(lat) if lat else float('nan'):.0f} | "
                      f"{np.percentile(lat, 90) if lat else float('nan'):.0f} | {np.median(cyc) if cyc else float('nan'):.1f} |")
     return "\n".join(lines)
 
@@ -212,7 +214,7 @@ def fig11(rows, path):
             ax.scatter(*zip(*paper), marker="D", color="black", zorder=3, s=18,
                        label="the paper (real robot)" if i == 0 else None)
     ax.set_xticks(np.arange(len(strategies)))
-    ax.set_xticklabels([SHORT.get(s, s) for s in strategies])
+    ax.set_xticklabels([label(s) for s in strategies])
     ax.set_ylabel("success rate (%)")
     ax.set_ylim(0, 105)
     ax.set_title("Success by strategy and bag size (95 % Wilson intervals)")

@@ -11,14 +11,14 @@ from pathlib import Path
 from .presets import fusion_frames, scene_parameters
 
 STRATEGY_NODES = {"yolo_box": "grasp_yg", "normal_error": "grasp_ne", "z_error": "grasp_ze", "ascc": "grasp_ascc",
-                  "seal_aware": "grasp_sa", "seal_aware_fused": "grasp_sa_fused"}
+                  "seal_aware": "grasp_sa", "seal_aware+fusion": "grasp_sa_fused"}
 # Every method runs on bag_perception's preset of its name (config/<method>.yaml). The paper's
 # share one Preprocess nodelet (the paper's preprocessing), which also gives seal_aware its
-# bag cloud from the same table fit and voxel grid (~extra_outputs); seal_aware_fused fuses
+# bag cloud from the same table fit and voxel grid (~extra_outputs); seal_aware+fusion fuses
 # frames first, so it has a Preprocess of its own.
 SHARED_PREPROCESS_OUTPUTS = ("seal_aware",)
-OWN_PREPROCESS = {"seal_aware_fused": "preprocess_fused"}
-FUSION_FRAMES = fusion_frames("seal_aware_fused")
+OWN_PREPROCESS = {"seal_aware+fusion": "preprocess_fused"}
+FUSION_FRAMES = fusion_frames("seal_aware+fusion")
 # s the controller may wait for the oracle (its service and its answer) per contact; the
 # trial driver's pick deadline must exceed it for every contact a method makes.
 CONTROLLER_ORACLE_TIMEOUT = 30.0

@@ -3,8 +3,11 @@
 // (~preset), grasp_cli (--preset) and the Python tools read the same files, so a method's
 // parameters have one place.
 //
-// Keys are the parameter names of parameters.h (numbers), `strategy` and `fusion_method`;
-// any other key is refused, and so is a key given twice, a key that is not a plain name
+// Keys are the parameter names of parameters.h (numbers), `strategy` and `fusion_method`,
+// and a method's metadata (kMethodMetadataKeys: label, group, order, seal_attempts, reads,
+// perception_of; bag_perception/methods.py reads them): their values are checked, and
+// perception_of applies that method file's perception (same folder) in place of the file's
+// own, which then holds metadata only. Any other key is refused, and so is a key given twice, a key that is not a plain name
 // (`? [a, b]: 1`, `{a: 1}: 2`), a value that is not a single scalar, more than one YAML
 // document, and a path that is not a regular file of at most kMaxPresetBytes.
 #pragma once
@@ -19,6 +22,9 @@ namespace bag_perception {
 
 // A preset is a few dozen lines; the cap bounds what a wrong path (a log, /dev/zero) costs.
 constexpr std::size_t kMaxPresetBytes = 64 * 1024;
+
+// Keys of a method file that describe the method, not its perception.
+constexpr const char* kMethodMetadataKeys[] = {"label", "group", "order", "seal_attempts", "reads", "perception_of"};
 
 // The presets shipped with the package (its config/ folder).
 std::string defaultPresetDirectory();

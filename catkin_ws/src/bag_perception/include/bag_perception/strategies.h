@@ -16,6 +16,8 @@ enum class Strategy { kNormalError, kZError, kAscc, kYoloBox, kSealAware };
 // seal_aware (seal_aware.h).
 bool parseStrategy(const std::string& name, Strategy* strategy);
 std::string toString(Strategy strategy);
+// "normal_error | z_error | ...": every name parseStrategy takes, for messages.
+std::string strategyChoices();
 
 struct ScoringConfig {
   // r_q (m): radius of the sphere slid through the cloud. 25 mm = the cup's radius,

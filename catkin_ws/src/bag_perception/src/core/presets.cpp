@@ -14,20 +14,50 @@ namespace {
 
 namespace fs = std::filesystem;
 
+std::string applyPresetYaml(const std::string& yaml, const std::string& directory, PipelineConfig* config);
+
 // At most this much of a text the user wrote goes into a message.
 std::string excerpt(const std::string& text) {
   constexpr std::size_t kMaxQuoted = 40;
   return text.size() <= kMaxQuoted ? text : text.substr(0, kMaxQuoted) + "...";
 }
 
+// A method file's metadata (methods.py reads it): validated here, no part of the perception.
+std::string checkMetadata(const std::string& key, const std::string& text) {
+  const auto oneOf = [&](std::initializer_list<const char*> choices) {
+    std::string list;
+    for (const char* c : choices) {
+      if (text == c) return std::string();
+      list += (list.empty() ? "" : " | ") + std::string(c);
+    }
+    return key + " must be " + list + ", got '" + excerpt(text) + "'";
+  };
+  if (key == "group") return oneOf({"paper", "beyond"});
+  if (key == "reads") return oneOf({"shared", "own"});
+  if (key == "label" || key == "perception_of") return text.empty() ? key + " must not be empty" : "";
+  int number = 0;
+  if (!YAML::convert<int>::decode(YAML::Node(text), number) || number < 1) {
+    return key + " must be an integer >= 1, got '" + excerpt(text) + "'";
+  }
+  return "";
+}
+
+bool isMetadata(const std::string& key) {
+  for (const char* k : kMethodMetadataKeys) {
+    if (key == k) return true;
+  }
+  return false;
+}
+
 // One key of a preset onto config; "" or why not.
 std::string applyKey(const std::string& key, const YAML::Node& value, PipelineConfig* config) {
   if (!value.IsScalar()) return key + " must be a single value";
   const std::string text = value.Scalar();
+  if (isMetadata(key)) return checkMetadata(key, text);
   if (key == "strategy") {
     return parseStrategy(text, &config->grasp.strategy)
                ? ""
-               : "strategy must be normal_error | z_error | ascc | yolo_box | seal_aware, got '" + excerpt(text) + "'";
+               : "strategy must be " + strategyChoices() + ", got '" + excerpt(text) + "'";
   }
   if (key == "fusion_method") {
     return parseFusionMethod(text, &config->fusion.method) ? "" : "fusion_method must be median | mean, got '" + excerpt(text) + "'";
@@ -61,8 +91,29 @@ std::string applyMapping(const YAML::Node& root, PipelineConfig* config) {
   return "";
 }
 
+// perception_of: the named method file's perception first; this file then holds metadata only.
+std::string applyPerceptionOf(const YAML::Node& root, const std::string& directory, PipelineConfig* config) {
+  const YAML::Node target = root["perception_of"];
+  for (const auto& item : root) {
+    const std::string key = item.first.IsScalar() ? item.first.Scalar() : "";
+    if (!isMetadata(key) || key == "reads") {
+      return "key '" + excerpt(key) + "' given with perception_of (the perception is " +
+             excerpt(target.Scalar()) + "'s)" + lineOf(item.first);
+    }
+  }
+  const std::string path = resolvePreset(target.Scalar(), directory);
+  const BoundedRead file = readBoundedRegularFile(path, kMaxPresetBytes);
+  if (!file.ok()) return "perception_of " + file.problem;
+  const YAML::Node perception = YAML::Load(file.text);
+  if (perception.IsMap() && perception["perception_of"]) {
+    return "perception_of names " + excerpt(target.Scalar()) + ", which takes its perception from another method";
+  }
+  const std::string problem = applyPresetYaml(file.text, directory, config);
+  return problem.empty() ? "" : "perception_of " + path + ": " + problem;
+}
+
 // The text's one YAML document onto config; "" or why not (without the source's name).
-std::string applyPresetYaml(const std::string& yaml, PipelineConfig* config) {
+std::string applyPresetYaml(const std::string& yaml, const std::string& directory, PipelineConfig* config) {
   try {
     const std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
     if (documents.size() > 1) return "holds " + std::to_string(documents.size()) + " YAML documents, one expected";
@@ -70,7 +121,10 @@ std::string applyPresetYaml(const std::string& yaml, PipelineConfig* config) {
     if (!documents.front().IsMap()) return "must be a mapping of parameter names to values";
     // All or nothing: a refused preset leaves config as it was.
     PipelineConfig applied = *config;
-    const std::string problem = applyMapping(documents.front(), &applied);
+    std::string problem = applyMapping(documents.front(), &applied);
+    if (problem.empty() && documents.front()["perception_of"]) {
+      problem = applyPerceptionOf(documents.front(), directory, &applied);
+    }
     if (problem.empty()) *config = applied;
     return problem;
   } catch (const YAML::Exception& e) {
@@ -101,7 +155,8 @@ std::vector<std::string> listPresets(const std::string& directory) {
 }
 
 std::string applyPresetText(const std::string& yaml, const std::string& source, PipelineConfig* config) {
-  const std::string problem = applyPresetYaml(yaml, config);
+  const fs::path folder = fs::path(source).parent_path();
+  const std::string problem = applyPresetYaml(yaml, folder.empty() ? defaultPresetDirectory() : folder.string(), config);
   return problem.empty() ? "" : "preset " + source + ": " + problem;
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 #include <sstream>
+#include <utility>
 
 namespace bag_perception {
 
@@ -20,25 +21,32 @@ Eigen::Vector3f normalAt(const NormalCloud& normals, int i) {
 
 }  // namespace
 
+// The one list of strategy names (the `strategy` parameter's values).
+constexpr std::pair<Strategy, const char*> kStrategyNames[] = {
+    {Strategy::kNormalError, "normal_error"}, {Strategy::kZError, "z_error"}, {Strategy::kAscc, "ascc"},
+    {Strategy::kYoloBox, "yolo_box"}, {Strategy::kSealAware, "seal_aware"}};
+
 bool parseStrategy(const std::string& name, Strategy* strategy) {
-  if (name == "normal_error") *strategy = Strategy::kNormalError;
-  else if (name == "z_error") *strategy = Strategy::kZError;
-  else if (name == "ascc") *strategy = Strategy::kAscc;
-  else if (name == "yolo_box") *strategy = Strategy::kYoloBox;
-  else if (name == "seal_aware") *strategy = Strategy::kSealAware;
-  else return false;
-  return true;
+  for (const auto& [value, text] : kStrategyNames) {
+    if (name == text) {
+      *strategy = value;
+      return true;
+    }
+  }
+  return false;
 }
 
 std::string toString(Strategy strategy) {
-  switch (strategy) {
-    case Strategy::kNormalError: return "normal_error";
-    case Strategy::kZError: return "z_error";
-    case Strategy::kAscc: return "ascc";
-    case Strategy::kYoloBox: return "yolo_box";
-    case Strategy::kSealAware: return "seal_aware";
+  for (const auto& [value, text] : kStrategyNames) {
+    if (value == strategy) return text;
   }
   return "unknown";
+}
+
+std::string strategyChoices() {
+  std::string out;
+  for (const auto& entry : kStrategyNames) out += (out.empty() ? "" : " | ") + std::string(entry.second);
+  return out;
 }
 
 std::string validate(const ScoringConfig& c) {

@@ -124,8 +124,7 @@ class GraspNodelet : public nodelet::Nodelet {
     if (!problem.empty()) return problem;
     if (!strategy.empty() && !parseStrategy(strategy, &config->grasp.strategy)) {
       return "parameter " + pnh.resolveName("strategy") +
-             " must be normal_error | z_error | ascc | yolo_box | seal_aware, got '" +
-             strategy + "'";
+             " must be " + strategyChoices() + ", got '" + strategy + "'";
     }
     problem = readOptionalString(pnh, "target_frame", &target_frame_);
     if (problem.empty()) problem = readPositive(pnh, "tf_timeout", &tf_timeout_);

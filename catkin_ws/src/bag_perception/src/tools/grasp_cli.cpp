@@ -1,5 +1,5 @@
 // grasp_cli: the bag_perception pipeline on a PCD file, no ROS master. Prints one JSON object.
-//   grasp_cli [--preset NAME|FILE.yaml] [--strategy normal_error|z_error|ascc|yolo_box|seal_aware]
+//   grasp_cli [--preset NAME|FILE.yaml] [--strategy NAME (strategyChoices())]
 //             [--box x1,y1,x2,y2] [--set name=value ...] [--candidates] [--save-bag BAG.pcd]
 //             [--fusion-method median|mean] CLOUD.pcd [MORE.pcd ...]
 // The preset (config/NAME.yaml) is applied first, then --strategy, --fusion-method and --set.
@@ -40,8 +40,7 @@ struct Options {
 
 int usage(const std::string& problem) {
   std::cerr << "grasp_cli: " << problem << "\n"
-            << "usage: grasp_cli [--preset NAME|FILE.yaml] "
-               "[--strategy normal_error|z_error|ascc|yolo_box|seal_aware] "
+            << "usage: grasp_cli [--preset NAME|FILE.yaml] [--strategy " << bp::strategyChoices() << "] "
                "[--box x1,y1,x2,y2] [--set name=value ...] [--candidates] [--save-bag BAG.pcd] "
                "[--fusion-method median|mean] CLOUD.pcd [MORE.pcd ...]\n"
             << "presets in " << bp::defaultPresetDirectory() << ":";

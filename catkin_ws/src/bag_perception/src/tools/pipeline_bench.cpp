@@ -136,7 +136,7 @@ nlohmann::json toRow(const StrategyRun& run) {
 // Depth fusion of `frames` copies of the cloud (per-pixel median), the per-frame cost the
 // fused variant adds before preprocessing.
 nlohmann::json timeFusion(const bp::Cloud::Ptr& cloud, int frames, int repeat) {
-  const bp::PerceptionPipeline pipeline(presetConfig("seal_aware_fused", 0));
+  const bp::PerceptionPipeline pipeline(presetConfig("seal_aware+fusion", 0));
   const std::vector<bp::Cloud::ConstPtr> window(frames, cloud);
   std::vector<double> totals;
   for (int i = 0; i < repeat; ++i) {

@@ -137,10 +137,10 @@ class BadInputThenGood(unittest.TestCase):
     def test_extra_output_of_another_table_or_fusion_is_refused(self):
         proc = subprocess.run(
             ["rosrun", "nodelet", "nodelet", "standalone", "bag_perception/Preprocess", "__name:=bad_extra",
-             "_extra_outputs:=[seal_aware_fused]"],
+             "_extra_outputs:=[seal_aware+fusion]"],
             capture_output=True, text=True, timeout=60, env=dict(os.environ))
         self.assertNotEqual(proc.returncode, 0)
-        self.assertIn("preset seal_aware_fused fuses or fits the table or voxel grid differently",
+        self.assertIn("preset seal_aware+fusion fuses or fits the table or voxel grid differently",
                       proc.stdout + proc.stderr)
 
     def _advertised_by(self, name, *params):

@@ -1,5 +1,0 @@
-# seal_aware on five frames of a static view fused per pixel (median depth), which beats
-# down the D435's depth noise on the rim checks.
-strategy: seal_aware
-keep_nearest_fraction: 1.0
-fusion_frames: 5
