@@ -22,7 +22,7 @@ catkin_python_setup()
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES bag_perception_core bag_perception_nodelets
+  LIBRARIES bag_perception_core bag_perception_bench bag_perception_nodelets
   CATKIN_DEPENDS roscpp nodelet sensor_msgs geometry_msgs bag_msgs
   DEPENDS PCL)
 
@@ -32,6 +32,13 @@ add_library(bag_perception_core
   src/core/preprocess.cpp
   src/core/normals.cpp
   src/core/strategies.cpp
+  src/core/strategies/registry.cpp
+  src/core/strategies/point_scoring.cpp
+  src/core/strategies/normal_error.cpp
+  src/core/strategies/z_error.cpp
+  src/core/strategies/ascc.cpp
+  src/core/strategies/yolo_box.cpp
+  src/core/strategies/seal_aware.cpp
   src/core/seal/seal_aware.cpp
   src/core/seal/config.cpp
   src/core/seal/box_prior.cpp
@@ -53,22 +60,28 @@ add_library(bag_perception_core
   src/core/presets.cpp
   src/core/bounded_file.cpp
   src/core/intrinsics.cpp
-  src/core/report.cpp
   src/core/input_checks.cpp
-  src/core/pcd_guard.cpp
-  src/core/stream.cpp
-  src/core/pcl_reference.cpp)
-target_include_directories(bag_perception_core PUBLIC include ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${PNG_INCLUDE_DIRS})
+  src/core/pcd_guard.cpp)
+target_include_directories(bag_perception_core PUBLIC include ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 target_compile_definitions(bag_perception_core PUBLIC ${PCL_DEFINITIONS})
-target_link_libraries(bag_perception_core PUBLIC ${PCL_LIBRARIES} nlohmann_json::nlohmann_json ${PNG_LIBRARIES} yaml-cpp)
+target_link_libraries(bag_perception_core PUBLIC ${PCL_LIBRARIES} yaml-cpp)
 # The per-method presets (config/<name>.yaml) that grasp_cli and the tests find by name.
 target_compile_definitions(bag_perception_core PRIVATE BAG_PERCEPTION_PRESET_DIR="${PROJECT_SOURCE_DIR}/config")
 
+# --- benchmarks and tools, out of the core: the stream harness (PNG frames), the PCL
+# reference chain and the JSON report writer -----------------------------------------
+add_library(bag_perception_bench
+  src/bench/stream.cpp
+  src/bench/pcl_reference.cpp
+  src/bench/report.cpp)
+target_include_directories(bag_perception_bench PUBLIC ${PNG_INCLUDE_DIRS})
+target_link_libraries(bag_perception_bench PUBLIC bag_perception_core nlohmann_json::nlohmann_json ${PNG_LIBRARIES})
+
 add_executable(grasp_cli src/tools/grasp_cli.cpp)
-target_link_libraries(grasp_cli bag_perception_core)
+target_link_libraries(grasp_cli bag_perception_bench)
 
 add_executable(pipeline_bench src/tools/pipeline_bench.cpp)
-target_link_libraries(pipeline_bench bag_perception_core)
+target_link_libraries(pipeline_bench bag_perception_bench)
 
 # --- thin ROS wrapper: nodelets ---------------------------------------------------
 add_library(bag_perception_nodelets
@@ -80,13 +93,13 @@ add_library(bag_perception_nodelets
   src/ros/stream_tracer_nodelet.cpp
   src/ros/pcl_reference_nodelet.cpp)
 target_include_directories(bag_perception_nodelets PUBLIC ${catkin_INCLUDE_DIRS})
-target_link_libraries(bag_perception_nodelets bag_perception_core ${catkin_LIBRARIES})
+target_link_libraries(bag_perception_nodelets bag_perception_bench ${catkin_LIBRARIES})
 add_dependencies(bag_perception_nodelets ${catkin_EXPORTED_TARGETS})
 
 add_executable(conversion_bench src/tools/conversion_bench.cpp)
 target_link_libraries(conversion_bench bag_perception_nodelets ${catkin_LIBRARIES})
 
-install(TARGETS bag_perception_core bag_perception_nodelets grasp_cli pipeline_bench conversion_bench
+install(TARGETS bag_perception_core bag_perception_bench bag_perception_nodelets grasp_cli pipeline_bench conversion_bench
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -98,7 +111,7 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  # Core gtests link only the core (no ROS master, no roscpp).
+  # Core gtests link the core and the bench library (no ROS master, no roscpp).
   catkin_add_gtest(test_core
     test/main.cpp
     test/test_orientation.cpp
@@ -107,13 +120,14 @@ if(CATKIN_ENABLE_TESTING)
     test/test_box_grasp.cpp
     test/test_parameters.cpp
     test/test_presets.cpp
+    test/test_strategies.cpp
     test/test_intrinsics.cpp
     test/test_seal_aware.cpp
     test/test_seal_aware_sensor.cpp
     test/test_fusion.cpp
     test/test_stream.cpp
     test/test_stamp_pairing.cpp)
-  target_link_libraries(test_core bag_perception_core)
+  target_link_libraries(test_core bag_perception_bench)
   target_compile_definitions(test_core PRIVATE
     BAGPICK_DEFAULT_REAL_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../../../../shared/data/real"
     BAGPICK_PACKAGE_README="${CMAKE_CURRENT_SOURCE_DIR}/README.md")

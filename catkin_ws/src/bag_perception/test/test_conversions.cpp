@@ -378,7 +378,7 @@ TEST(Conversions, CandidatesCarryTheToolPoseOfApproachPose) {
     candidates.push_back(c);
   }
   const bag_msgs::GraspCandidates msg =
-      bp::toMsg(candidates, bp::Strategy::kNormalError, target_from_cloud, header);
+      bp::toMsg(candidates, "normal_error", target_from_cloud, header);
   ASSERT_EQ(msg.candidates.size(), candidates.size());
   const Eigen::Matrix3d rotation = target_from_cloud.rotation();
   for (size_t i = 0; i < candidates.size(); ++i) {

@@ -43,7 +43,7 @@ TEST(Presets, EveryShippedPresetLoadsAndBuildsAPipelineOfItsStrategy) {
                                              "seal_aware+fusion", "seal_aware+fusion+feedback", "yolo_box", "z_error"}));
   for (const auto& name : names) {
     const bp::PerceptionPipeline pipeline(fromPreset(name));
-    EXPECT_EQ(name.rfind(bp::toString(pipeline.strategy()), 0), 0u) << name;
+    EXPECT_EQ(name.rfind(pipeline.strategy(), 0), 0u) << name;
   }
 }
 
@@ -93,7 +93,7 @@ TEST(Presets, PerceptionOfIsRefusedWithPerceptionKeysOrAChainOrAMissingFile) {
   put("base", "strategy: ascc\nquery_radius: 0.03\n");
   bp::PipelineConfig config;
   ASSERT_EQ(bp::applyPresetFile(put("more", "seal_attempts: 3\nperception_of: base\n"), &config), "");
-  EXPECT_EQ(config.grasp.strategy, bp::Strategy::kAscc);
+  EXPECT_EQ(config.grasp.strategy, "ascc");
   EXPECT_DOUBLE_EQ(config.grasp.scoring.query_radius, 0.03);
   EXPECT_TRUE(contains(bp::applyPresetFile(put("mixed", "perception_of: base\nquery_radius: 0.02\n"), &config),
                        "key 'query_radius' given with perception_of (the perception is base's) (line 2)"));
@@ -131,13 +131,13 @@ TEST(Presets, KeysSetTheirFieldsAndAnEmptyFileChangesNothing) {
   bp::PipelineConfig config;
   ASSERT_EQ(bp::applyPresetText("strategy: ascc\nquery_radius: 0.03\nfusion_method: mean\nfusion_frames: 3",
                                 "t", &config), "");
-  EXPECT_EQ(config.grasp.strategy, bp::Strategy::kAscc);
+  EXPECT_EQ(config.grasp.strategy, "ascc");
   EXPECT_DOUBLE_EQ(config.grasp.scoring.query_radius, 0.03);
   EXPECT_EQ(config.fusion.method, bp::FusionMethod::kMean);
   EXPECT_EQ(config.fusion.frames, 3);
   bp::PipelineConfig untouched;
   ASSERT_EQ(bp::applyPresetText("# only a comment\n", "t", &untouched), "");
-  EXPECT_EQ(untouched.grasp.strategy, bp::Strategy::kNormalError);
+  EXPECT_EQ(untouched.grasp.strategy, "normal_error");
   EXPECT_EQ(untouched.preprocess.keep_nearest_fraction, bp::PipelineConfig().preprocess.keep_nearest_fraction);
 }
 

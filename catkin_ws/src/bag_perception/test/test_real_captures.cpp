@@ -11,6 +11,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 
 #include "bag_perception/grasp.h"
+#include "bag_perception/seal_aware_strategy.h"
 #include "bag_perception/pipeline.h"
 #include "bag_perception/preprocess.h"
 #include "bag_perception/presets.h"
@@ -113,15 +114,15 @@ TEST_P(RealCapture, ClusterIsAnObjectOnTheTable) {
 }
 
 TEST_P(RealCapture, GraspPointLiesOnTheObjectAndFacesTheCamera) {
-  for (bp::Strategy s : {bp::Strategy::kNormalError, bp::Strategy::kZError, bp::Strategy::kAscc}) {
+  for (const std::string s : {"normal_error", "z_error", "ascc"}) {
     bp::GraspConfig grasp_config;
     grasp_config.strategy = s;
     const bp::GraspResult grasp = bp::computeCloudGrasps(pre_.bag_cloud, pre_.table, grasp_config);
-    ASSERT_FALSE(grasp.candidates.empty()) << bp::toString(s);
+    ASSERT_FALSE(grasp.candidates.empty()) << s;
     const bp::GraspCandidate& best = grasp.candidates.front();
     ASSERT_GE(best.index, 0);
     EXPECT_EQ((pre_.bag_cloud->points[best.index].getVector3fMap() - best.position).norm(), 0.0f);
-    EXPECT_GT(best.normal.dot(-best.position), 0.0f) << bp::toString(s);
+    EXPECT_GT(best.normal.dot(-best.position), 0.0f) << s;
     EXPECT_NEAR(best.normal.norm(), 1.0f, 1e-4f);
     EXPECT_GT(best.neighbours, grasp_config.scoring.min_neighbours);
   }
@@ -162,24 +163,27 @@ TEST_P(RealCapture, SealAwareGivesASealableGraspOnTheSurfaceOrNoGraspWithReasons
   const bp::PerceptionPipeline pipeline(config);
   const bp::FrameResult r = pipeline.run({cloud_}, std::nullopt);
   ASSERT_FALSE(r.grasp.candidates.empty());
-  ASSERT_EQ(r.grasp.seal_terms.size(), r.grasp.candidates.size());
-  const bp::GraspCandidate* grasp = bp::graspToPublish(r.grasp, pipeline.strategy(), false);
+  const auto* seal = r.grasp.extrasAs<bp::SealAwareExtras>();
+  ASSERT_NE(seal, nullptr);
+  ASSERT_EQ(seal->terms.size(), r.grasp.candidates.size());
+  const bp::GraspCandidate* grasp = bp::graspToPublish(r.grasp, pipeline.grasper(), false);
   if (grasp == nullptr) {
-    for (const auto& t : r.grasp.seal_terms) {
+    for (const auto& t : seal->terms) {
       EXPECT_FALSE(t.valid);
       ASSERT_EQ(t.reasons.rfind("rejected: ", 0), 0u) << t.reasons;
       EXPECT_GT(t.reasons.size(), std::string("rejected: ").size() + 4) << t.reasons;
     }
-    EXPECT_NE(bp::noSealablePatchSummary(r.grasp).find(r.grasp.seal_terms.front().reasons), std::string::npos);
+    EXPECT_NE(bp::noSealablePatchSummary(r.grasp, pipeline.grasper()).find(seal->terms.front().reasons),
+              std::string::npos);
     return;
   }
-  EXPECT_TRUE(r.grasp.seal_terms.front().valid) << r.grasp.seal_terms.front().reasons;
+  EXPECT_TRUE(seal->terms.front().valid) << seal->terms.front().reasons;
   int count = 0;
   const Eigen::Vector3d surface =
       planeNormalUnder(*cloud_, grasp->position, static_cast<float>(config.grasp.seal.cup_radius), &count);
   ASSERT_GE(count, 10) << "too few capture points under the cup";
   const double angle = std::acos(std::min(1.0, std::abs(surface.dot(grasp->normal.cast<double>().normalized()))));
-  EXPECT_LT(angle * 180.0 / M_PI, 20.0) << r.grasp.seal_terms.front().reasons << "; " << count << " points";
+  EXPECT_LT(angle * 180.0 / M_PI, 20.0) << seal->terms.front().reasons << "; " << count << " points";
 }
 
 INSTANTIATE_TEST_SUITE_P(Captures, RealCapture,

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "bag_perception/grasp.h"
+#include "bag_perception/point_scoring.h"
+#include "bag_perception/seal_aware_strategy.h"
 #include "bag_perception/preprocess.h"
 #include "bag_perception/seal_aware.h"
 #include "synthetic_scenes.h"
@@ -366,11 +368,12 @@ TEST(SealAwarePipeline, RayCastBoxTopThroughTheNormalPipeline) {
   scene.boxes.push_back(bt::boxOnTable(scene, {0.02f, -0.03f}, {0.20f, 0.12f, 0.05f}, 0.3f));
   const bp::PreprocessResult pre = bp::preprocess(*bt::render(scene), bp::PreprocessConfig());
   bp::GraspConfig config;
-  config.strategy = bp::Strategy::kSealAware;
+  config.strategy = "seal_aware";
   // The default 10 mm lattice: the best is valid, on the top face, the cup inside it.
   const bp::GraspResult coarse = bp::computeCloudGrasps(pre.bag_cloud, pre.table, config);
-  ASSERT_FALSE(coarse.seal_terms.empty());
-  EXPECT_TRUE(coarse.seal_terms.front().valid) << coarse.seal_terms.front().reasons;
+  const auto* coarse_seal = coarse.extrasAs<bp::SealAwareExtras>();
+  ASSERT_TRUE(coarse_seal != nullptr && !coarse_seal->terms.empty());
+  EXPECT_TRUE(coarse_seal->terms.front().valid) << coarse_seal->terms.front().reasons;
   {
     const bt::Box& box = scene.boxes[0];
     const Eigen::Vector3f local = box.rotation.transpose() * (coarse.candidates.front().position - box.centre);
@@ -381,26 +384,29 @@ TEST(SealAwarePipeline, RayCastBoxTopThroughTheNormalPipeline) {
   config.seal.candidate_stride = 1;
   const bp::GraspResult r = bp::computeCloudGrasps(pre.bag_cloud, pre.table, config);
   ASSERT_EQ(r.candidates.size(), static_cast<std::size_t>(config.scoring.max_candidates));
-  ASSERT_EQ(r.seal_terms.size(), r.candidates.size());
+  const auto* seal = r.extrasAs<bp::SealAwareExtras>();
+  ASSERT_NE(seal, nullptr);
+  ASSERT_EQ(seal->terms.size(), r.candidates.size());
   const bt::Box& box = scene.boxes[0];
   for (std::size_t k = 0; k < r.candidates.size(); ++k) {
-    EXPECT_TRUE(r.seal_terms[k].valid) << r.seal_terms[k].reasons;
+    EXPECT_TRUE(seal->terms[k].valid) << seal->terms[k].reasons;
     const Eigen::Vector3f local = box.rotation.transpose() * (r.candidates[k].position - box.centre);
     EXPECT_NEAR(local.z(), box.half_extents.z(), 1e-3f);
     // The whole cup on the top face (the kept cluster may be smaller than the face).
     EXPECT_GE(std::min(box.half_extents.x() - std::abs(local.x()), box.half_extents.y() - std::abs(local.y())),
               footprint() - 0.0025f);
     EXPECT_LT(std::acos(std::min(1.0f, r.candidates[k].normal.dot(scene.table_normal.normalized()))), 0.035f);
-    EXPECT_FLOAT_EQ(r.candidates[k].score, r.seal_terms[k].total);
+    EXPECT_FLOAT_EQ(r.candidates[k].score, seal->terms[k].total);
   }
   // The four paper strategies refuse to be called per point with seal_aware's name.
-  EXPECT_THROW(bp::scorePoints(bp::computeSurfaceFeatures(pre.bag_cloud, config.normals), bp::Strategy::kSealAware,
+  EXPECT_THROW(bp::scorePoints(bp::computeSurfaceFeatures(pre.bag_cloud, config.normals), "seal_aware",
                                pre.table.normal, 0.025),
                bp::PerceptionError);
-  bp::Strategy parsed;
+  std::string parsed;
   ASSERT_TRUE(bp::parseStrategy("seal_aware", &parsed));
-  EXPECT_EQ(parsed, bp::Strategy::kSealAware);
-  EXPECT_EQ(bp::toString(parsed), "seal_aware");
+  EXPECT_EQ(parsed, "seal_aware");
+  EXPECT_FALSE(bp::parseStrategy("seal_awareness", &parsed));
+  EXPECT_EQ(parsed, "seal_aware");
 }
 
 TEST(SealAwareTurn, SmallerTurnWhenTheFullTurnBreaksASealLimit) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "bag_perception/grasp.h"
+#include "bag_perception/seal_aware_strategy.h"
 #include "bag_perception/seal/noise.h"
 #include "bag_perception/seal_aware.h"
 
@@ -64,25 +65,27 @@ TEST(SealAwarePublish, NoPoseWhereNoCandidateIsPredictedToSeal) {
   // unless publish_best_invalid; a strategy that predicts no seal always has its best.
   const auto small = flatFace(0.77f, 0.02f, 0.005f, 0.0f, 1);
   bp::GraspConfig config;
-  config.strategy = bp::Strategy::kSealAware;
+  config.strategy = "seal_aware";
+  const bp::GraspStrategy& seal_aware = bp::strategyNamed("seal_aware");
   const bp::GraspResult none = bp::computeCloudGrasps(small, tableAt(0.8f), config);
   ASSERT_FALSE(none.candidates.empty());
-  ASSERT_FALSE(none.seal_terms.front().valid);
-  EXPECT_TRUE(bp::predictsSeal(bp::Strategy::kSealAware));
-  EXPECT_EQ(bp::graspToPublish(none, bp::Strategy::kSealAware, false), nullptr);
-  EXPECT_EQ(bp::graspToPublish(none, bp::Strategy::kSealAware, true), &none.candidates.front());
-  const std::string why = bp::noSealablePatchSummary(none);
+  ASSERT_FALSE(none.extrasAs<bp::SealAwareExtras>()->terms.front().valid);
+  EXPECT_TRUE(seal_aware.predictsSeal());
+  EXPECT_EQ(bp::graspToPublish(none, seal_aware, false), nullptr);
+  EXPECT_EQ(bp::graspToPublish(none, seal_aware, true), &none.candidates.front());
+  const std::string why = bp::noSealablePatchSummary(none, seal_aware);
   EXPECT_EQ(why.rfind("no_sealable_patch: none of ", 0), 0u) << why;
   EXPECT_NE(why.find("rejected: edge"), std::string::npos) << why;
-  for (bp::Strategy s : {bp::Strategy::kNormalError, bp::Strategy::kZError, bp::Strategy::kAscc}) {
-    EXPECT_FALSE(bp::predictsSeal(s));
-    EXPECT_EQ(bp::graspToPublish(none, s, false), &none.candidates.front());
+  for (const std::string s : {"normal_error", "z_error", "ascc"}) {
+    EXPECT_FALSE(bp::strategyNamed(s).predictsSeal());
+    EXPECT_EQ(bp::graspToPublish(none, bp::strategyNamed(s), false), &none.candidates.front());
   }
   // 200 x 200 mm: the best is valid and is published.
   const bp::GraspResult some = bp::computeCloudGrasps(flatFace(0.77f, 0.1f, 0.005f, 0.0f, 1), tableAt(0.8f), config);
-  ASSERT_TRUE(some.seal_terms.front().valid) << some.seal_terms.front().reasons;
-  EXPECT_EQ(bp::graspToPublish(some, bp::Strategy::kSealAware, false), &some.candidates.front());
-  EXPECT_EQ(bp::graspToPublish(bp::GraspResult(), bp::Strategy::kNormalError, false), nullptr);
+  const auto* seal = some.extrasAs<bp::SealAwareExtras>();
+  ASSERT_TRUE(seal->terms.front().valid) << seal->terms.front().reasons;
+  EXPECT_EQ(bp::graspToPublish(some, seal_aware, false), &some.candidates.front());
+  EXPECT_EQ(bp::graspToPublish(bp::GraspResult(), bp::strategyNamed("normal_error"), false), nullptr);
 }
 
 TEST(SealAwareNoise, LimitsWidenWithTheSensorNoiseAtDepth) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "bag_perception/grasp.h"
+#include "bag_perception/point_scoring.h"
 #include "bag_perception/preprocess.h"
 #include "synthetic_scenes.h"
 
@@ -34,7 +35,7 @@ struct PipelineRun {
   bp::GraspResult grasp;
 };
 
-PipelineRun runPipeline(const bt::Scene& scene, bp::Strategy strategy) {
+PipelineRun runPipeline(const bt::Scene& scene, const std::string& strategy) {
   bp::PreprocessConfig pre_config;
   bp::GraspConfig grasp_config;
   grasp_config.strategy = strategy;
@@ -61,7 +62,7 @@ bt::Scene tiltedScene(float tilt_deg) {
 
 TEST(SyntheticPlaneAndBox, TableFoundAndRemoved) {
   const bt::Scene scene = flatScene();
-  const PipelineRun run = runPipeline(scene, bp::Strategy::kNormalError);
+  const PipelineRun run = runPipeline(scene, "normal_error");
   EXPECT_LT(angleDeg(run.pre.table.normal, scene.table_normal), 0.1);
   EXPECT_NEAR(run.pre.table.signedDistance(scene.table_point), 0.0f, 1e-3f);
   const bp::PreprocessConfig config;
@@ -72,7 +73,7 @@ TEST(SyntheticPlaneAndBox, TableFoundAndRemoved) {
 
 TEST(SyntheticPlaneAndBox, BagCloudIsTheBoxTop) {
   const bt::Scene scene = flatScene();
-  const PipelineRun run = runPipeline(scene, bp::Strategy::kNormalError);
+  const PipelineRun run = runPipeline(scene, "normal_error");
   ASSERT_GT(run.pre.bag_cloud->size(), 100u);
   for (const auto& p : run.pre.bag_cloud->points) {
     // Voxel centroids of the top face lie on it.
@@ -98,16 +99,16 @@ TEST(SyntheticPlaneAndBox, NormalsWithinTwoDegrees) {
 
 TEST(SyntheticPlaneAndBox, EveryStrategyPicksTheFlatTop) {
   const bt::Scene scene = flatScene();
-  for (bp::Strategy s : {bp::Strategy::kNormalError, bp::Strategy::kZError, bp::Strategy::kAscc}) {
+  for (const std::string s : {"normal_error", "z_error", "ascc"}) {
     const PipelineRun run = runPipeline(scene, s);
     ASSERT_FALSE(run.grasp.candidates.empty());
     const bp::GraspCandidate& best = run.grasp.candidates.front();
-    EXPECT_NEAR(heightAboveTop(scene.boxes[0], best.position), 0.0f, 1e-3f) << bp::toString(s);
-    EXPECT_GT(distanceToTopEdge(scene.boxes[0], best.position), 0.0f) << bp::toString(s);
-    EXPECT_LT(angleDeg(best.normal, scene.table_normal), 2.0) << bp::toString(s);
+    EXPECT_NEAR(heightAboveTop(scene.boxes[0], best.position), 0.0f, 1e-3f) << s;
+    EXPECT_GT(distanceToTopEdge(scene.boxes[0], best.position), 0.0f) << s;
+    EXPECT_LT(angleDeg(best.normal, scene.table_normal), 2.0) << s;
     EXPECT_GT(best.neighbours, bp::ScoringConfig().min_neighbours);
     // A flat face scores (near) zero error on every strategy.
-    EXPECT_LT(best.score, s == bp::Strategy::kAscc ? 1e-3f : 0.02f) << bp::toString(s);
+    EXPECT_LT(best.score, s == "ascc" ? 1e-3f : 0.02f) << s;
     for (std::size_t i = 1; i < run.grasp.candidates.size(); ++i) {
       EXPECT_LE(run.grasp.candidates[i - 1].score, run.grasp.candidates[i].score);
     }
@@ -116,7 +117,7 @@ TEST(SyntheticPlaneAndBox, EveryStrategyPicksTheFlatTop) {
 
 TEST(SyntheticTiltedPlane, ZErrorUsesTheTableNormal) {
   const bt::Scene scene = tiltedScene(25.0f);
-  const PipelineRun run = runPipeline(scene, bp::Strategy::kZError);
+  const PipelineRun run = runPipeline(scene, "z_error");
   EXPECT_LT(angleDeg(run.pre.table.normal, scene.table_normal), 0.1);
   const bp::GraspCandidate& best = run.grasp.candidates.front();
   EXPECT_NEAR(heightAboveTop(scene.boxes[0], best.position), 0.0f, 1.5e-3f);
@@ -138,8 +139,8 @@ TEST(SyntheticTiltedPlane, ZErrorScoresATiltedFaceByItsTilt) {
   const bp::NormalConfig normal_config;
   const bp::SurfaceFeatures features = bp::computeSurfaceFeatures(pre.bag_cloud, normal_config);
   const bp::ScoringConfig scoring;
-  const bp::PointScores ze = bp::scorePoints(features, bp::Strategy::kZError, pre.table.normal, scoring.query_radius);
-  const bp::PointScores ne = bp::scorePoints(features, bp::Strategy::kNormalError, pre.table.normal, scoring.query_radius);
+  const bp::PointScores ze = bp::scorePoints(features, "z_error", pre.table.normal, scoring.query_radius);
+  const bp::PointScores ne = bp::scorePoints(features, "normal_error", pre.table.normal, scoring.query_radius);
   int interior = 0;
   for (std::size_t i = 0; i < pre.bag_cloud->size(); ++i) {
     const Eigen::Vector3f p = pre.bag_cloud->points[i].getVector3fMap();

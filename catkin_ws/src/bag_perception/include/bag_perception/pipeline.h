@@ -16,8 +16,8 @@ struct FrameResult {
   Cloud::ConstPtr cloud;                       // the input, fused when several frames were given
   int fused_frames = 1;
   std::optional<PreprocessResult> preprocess;  // every strategy but yolo_box
-  GraspResult grasp;                           // candidates best first (+ seal_aware's terms)
-  std::optional<BoxGraspResult> box_grasp;     // yolo_box only
+  GraspResult grasp;                           // candidates best first (+ the strategy's extras)
+  std::optional<BoxGraspResult> box_grasp;     // a strategy that grasps a box (yolo_box)
   StageTimings timings;                        // every stage, in execution order
 };
 
@@ -27,11 +27,10 @@ class PerceptionPipeline {
   explicit PerceptionPipeline(const PipelineConfig& config);
 
   const PipelineConfig& config() const { return config_; }
-  Strategy strategy() const { return config_.grasp.strategy; }
-  // yolo_box reads the organized cloud and a box; every other strategy the bag cluster.
-  bool readsBagCloud() const { return strategy() != Strategy::kYoloBox; }
-  // seal_aware takes a detector box as a prior when one is given.
-  bool takesBoxPrior() const { return strategy() == Strategy::kSealAware; }
+  // The strategy's name and the strategy, with what it reads (inputs()).
+  const std::string& strategy() const { return config_.grasp.strategy; }
+  const GraspStrategy& grasper() const { return *grasper_; }
+  StrategyInputs inputs() const { return grasper_->inputs(); }
 
   // Per-pixel fusion of frames of one static view (fusion settings, frames = their count);
   // one frame passes unchanged.
@@ -44,18 +43,20 @@ class PerceptionPipeline {
   PreprocessResult nearestCluster(const AboveTable& stage, const std::vector<Eigen::Vector3f>& exclude_points) const;
   // Same fusion and the same table and voxel settings: one AboveTable serves both.
   bool sharesTableAndVoxels(const PerceptionPipeline& other) const;
-  // The strategy on the bag cluster; box (seal_aware only, may be null) is the detector's.
+  // The strategy on the bag cluster; box (may be null) is the detector's, a prior for a
+  // strategy that takes one.
   GraspResult graspBag(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,
                        const BoxPrior* box = nullptr) const;
-  // yolo_box on the organized cloud (or a region of it and the box moved with it).
+  // A box strategy (yolo_box) on the organized cloud (or a region of it and the box moved with it).
   BoxGraspResult graspBox(const Cloud& organized, const PixelBox& box) const;
 
-  // The whole pipeline on the frames of one view; box is yolo_box's input (required) and
-  // seal_aware's prior (optional), ignored by the others.
+  // The whole pipeline on the frames of one view; box is the input of a strategy that
+  // requires one, the prior of one that takes it, ignored by the others.
   FrameResult run(const std::vector<Cloud::ConstPtr>& frames, const std::optional<PixelBox>& box) const;
 
  private:
   PipelineConfig config_;
+  const GraspStrategy* grasper_ = nullptr;
 };
 
 }  // namespace bag_perception

@@ -6,6 +6,7 @@
 #include "bag_perception/box_grasp.h"
 #include "bag_perception/grasp.h"
 #include "bag_perception/preprocess.h"
+#include "bag_perception/seal/terms.h"
 
 namespace bag_perception {
 

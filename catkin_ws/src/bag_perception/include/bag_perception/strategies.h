@@ -1,5 +1,7 @@
-// The paper's grasp point strategies: Normal Error (eq. 7), Z-Error (eq. 9), Average
-// Surface Curvature Change (eq. 10-11), selection by eq. 8, and YOLO box centre.
+// What the grasp strategies share: a candidate, the scoring settings and eq. 8's selection.
+// The strategies themselves implement GraspStrategy (grasp_strategy.h); the paper's
+// per-point ones (Normal Error eq. 7, Z-Error eq. 9, ASCC eq. 10-11) PointScoringStrategy
+// (point_scoring.h).
 #pragma once
 
 #include <string>
@@ -9,15 +11,6 @@
 #include "bag_perception/types.h"
 
 namespace bag_perception {
-
-enum class Strategy { kNormalError, kZError, kAscc, kYoloBox, kSealAware };
-
-// Names as used by the `strategy` parameter: normal_error | z_error | ascc | yolo_box |
-// seal_aware (seal_aware.h).
-bool parseStrategy(const std::string& name, Strategy* strategy);
-std::string toString(Strategy strategy);
-// "normal_error | z_error | ...": every name parseStrategy takes, for messages.
-std::string strategyChoices();
 
 struct ScoringConfig {
   // r_q (m): radius of the sphere slid through the cloud. 25 mm = the cup's radius,
@@ -43,11 +36,6 @@ struct PointScores {
   std::vector<float> score;     // NaN where the point has no valid normal
   std::vector<int> neighbours;  // points in the r_q sphere with a valid normal
 };
-
-// Per-point error of eq. 7 (kNormalError), eq. 9 (kZError, reference = table_normal) or
-// eq. 11 (kAscc). kYoloBox and kSealAware are not per-point strategies and throw kBadConfig.
-PointScores scorePoints(const SurfaceFeatures& features, Strategy strategy,
-                        const Eigen::Vector3f& table_normal, double query_radius);
 
 // Eq. 8: candidates with neighbours > min_neighbours, ascending score. Throws
 // kNoCandidate when no point qualifies.

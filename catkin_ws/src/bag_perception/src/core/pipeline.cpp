@@ -7,6 +7,7 @@ namespace bag_perception {
 PerceptionPipeline::PerceptionPipeline(const PipelineConfig& config) : config_(config) {
   const std::string problem = validate(config_);
   if (!problem.empty()) throw PerceptionError(ErrorCode::kBadConfig, problem);
+  grasper_ = &strategyNamed(config_.grasp.strategy);
 }
 
 Cloud::ConstPtr PerceptionPipeline::fuse(const std::vector<Cloud::ConstPtr>& frames) const {
@@ -43,14 +44,11 @@ bool PerceptionPipeline::sharesTableAndVoxels(const PerceptionPipeline& other) c
 
 GraspResult PerceptionPipeline::graspBag(const Cloud::ConstPtr& bag_cloud, const PlaneModel& table,
                                          const BoxPrior* box) const {
-  return computeCloudGrasps(bag_cloud, table, config_.grasp, takesBoxPrior() ? box : nullptr);
+  return computeCloudGrasps(bag_cloud, table, config_.grasp, box);
 }
 
 BoxGraspResult PerceptionPipeline::graspBox(const Cloud& organized, const PixelBox& box) const {
-  if (strategy() != Strategy::kYoloBox) {
-    throw PerceptionError(ErrorCode::kBadConfig, toString(strategy()) + " does not grasp a box centre");
-  }
-  return boxCentreGrasp(organized, box, config_.grasp.box);
+  return grasper_->graspBox(organized, box, config_.grasp);
 }
 
 FrameResult PerceptionPipeline::run(const std::vector<Cloud::ConstPtr>& frames,
@@ -59,8 +57,8 @@ FrameResult PerceptionPipeline::run(const std::vector<Cloud::ConstPtr>& frames,
   FrameResult out;
   out.cloud = fuse(frames);
   out.fused_frames = static_cast<int>(frames.size());
-  if (!readsBagCloud()) {
-    if (!box) throw PerceptionError(ErrorCode::kBadConfig, "yolo_box needs a detector box");
+  if (!inputs().bag_cloud) {
+    if (!box) throw PerceptionError(ErrorCode::kBadConfig, strategy() + " needs a detector box");
     StageTimer timer(&out.timings);
     out.box_grasp = graspBox(*out.cloud, *box);
     timer.mark("box_centre");
@@ -69,7 +67,7 @@ FrameResult PerceptionPipeline::run(const std::vector<Cloud::ConstPtr>& frames,
   }
   out.preprocess = preprocess(*out.cloud);
   std::optional<BoxPrior> prior;
-  if (box && takesBoxPrior()) prior = makeBoxPrior(*out.cloud, *box);
+  if (box && inputs().box_prior) prior = makeBoxPrior(*out.cloud, *box);
   out.grasp = graspBag(out.preprocess->bag_cloud, out.preprocess->table, prior ? &*prior : nullptr);
   out.timings = out.preprocess->timings;
   out.timings.insert(out.timings.end(), out.grasp.timings.begin(), out.grasp.timings.end());

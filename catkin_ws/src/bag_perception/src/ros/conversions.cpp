@@ -152,12 +152,12 @@ PlaneModel fromMsg(const bag_msgs::PlaneCoefficients& msg) {
   return planeFromCoefficients(planeCoefficients(msg), msg.inliers);
 }
 
-bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, Strategy strategy,
+bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, const std::string& strategy,
                                 const Eigen::Isometry3d& target_from_cloud,
                                 const std_msgs::Header& target_header) {
   bag_msgs::GraspCandidates msg;
   msg.header = target_header;
-  msg.strategy = toString(strategy);
+  msg.strategy = strategy;
   const Eigen::Quaterniond rotation(target_from_cloud.rotation());
   for (const auto& c : candidates) {
     const Eigen::Vector3d n_cloud = c.normal.cast<double>();

@@ -30,6 +30,7 @@
 #include "bag_perception/ros/conversions.h"
 #include "bag_perception/ros/ros_parameters.h"
 #include "bag_perception/ros/trace.h"
+#include "bag_perception/seal_aware_strategy.h"
 #include "bag_perception/stamp_pairing.h"
 
 namespace bag_perception {
@@ -61,24 +62,24 @@ class GraspNodelet : public nodelet::Nodelet {
     const std::string problem = readConfig(pnh, &config);
     if (!problem.empty()) throw std::invalid_argument(problem);
     pipeline_ = std::make_unique<PerceptionPipeline>(config);
-    const Strategy strategy = pipeline_->strategy();
     log_ = std::make_unique<CauseThrottledLog>(getName(), 2.0);
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     candidates_pub_ = pnh.advertise<bag_msgs::GraspCandidates>("candidates", 1);
     pose_pub_ = pnh.advertise<geometry_msgs::PoseStamped>("grasp_pose", 1);
     trace_pub_ = nh.advertise<bag_msgs::StageTrace>("perception_trace", 100);
-    if (strategy == Strategy::kSealAware) {
+    if (pipeline_->grasper().predictsSeal()) {
       seal_pub_ = pnh.advertise<bag_msgs::SealAwareCandidates>("seal_terms", 1);
     }
 
-    if (!pipeline_->readsBagCloud()) {
+    if (!pipeline_->inputs().bag_cloud) {
       subscribeCloudAndBoxes(nh, &GraspNodelet::onCloudAndBoxes);
-      NODELET_INFO_STREAM("yolo_box on " << organized_sub_.getTopic() << " + " << boxes_sub_.getTopic());
+      NODELET_INFO_STREAM(pipeline_->strategy() << " on " << organized_sub_.getTopic() << " + "
+                                                << boxes_sub_.getTopic());
     } else {
       // The box comes with the organized cloud it was seen in; the bag cloud of the same
       // stamp (Preprocess copies the input header) picks it up from priors_.
-      if (pipeline_->takesBoxPrior() && use_detector_) {
+      if (pipeline_->inputs().box_prior && use_detector_) {
         subscribeCloudAndBoxes(nh, &GraspNodelet::onBoxPrior);
         info_sub_ = nh.subscribe("camera/color/camera_info", 1, &GraspNodelet::onCameraInfo, this);
       }
@@ -87,8 +88,8 @@ class GraspNodelet : public nodelet::Nodelet {
       plane_sync_ = std::make_unique<CloudPlaneSync>(
           message_filters::sync_policies::ExactTime<Cloud2, Plane>(sync_queue_size_), cloud_sub_, table_sub_);
       plane_sync_->registerCallback(&GraspNodelet::onBagCloud, this);
-      NODELET_INFO_STREAM(toString(strategy) << " on " << cloud_sub_.getTopic() << " + "
-                                                           << table_sub_.getTopic());
+      NODELET_INFO_STREAM(pipeline_->strategy() << " on " << cloud_sub_.getTopic() << " + "
+                                                << table_sub_.getTopic());
     }
   }
 
@@ -148,7 +149,7 @@ class GraspNodelet : public nodelet::Nodelet {
     try {
       const BoxPrior* prior = nullptr;
       BoxPrior found;
-      if (pipeline_->takesBoxPrior() && use_detector_) {
+      if (pipeline_->inputs().box_prior && use_detector_) {
         std::lock_guard<std::mutex> lock(prior_mutex_);
         for (const auto& entry : priors_) {
           if (entry.first == cloud_msg->header.stamp) {
@@ -157,7 +158,7 @@ class GraspNodelet : public nodelet::Nodelet {
           }
         }
         if (prior == nullptr) {
-          NODELET_INFO_THROTTLE(5.0, "seal_aware: no detector box for this frame; using the cloud alone");
+          NODELET_INFO_STREAM_THROTTLE(5.0, pipeline_->strategy() << ": no detector box for this frame; using the cloud alone");
         }
       }
       // Which intrinsics projected this frame's box: a step named after them.
@@ -169,10 +170,13 @@ class GraspNodelet : public nodelet::Nodelet {
       const GraspResult result = pipeline_->graspBag(cloud, fromMsg(*table_msg), prior);
       trace.step("grasp");
       trace.coreStages(result.timings);
-      const GraspCandidate* grasp = graspToPublish(result, pipeline_->strategy(), publish_best_invalid_);
-      const bool sent = publish(result.candidates, grasp, cloud_msg->header, &result.seal_terms);
+      const GraspCandidate* grasp = graspToPublish(result, pipeline_->grasper(), publish_best_invalid_);
+      const auto* seal = result.extrasAs<SealAwareExtras>();
+      const bool sent = publish(result.candidates, grasp, cloud_msg->header, seal ? &seal->terms : nullptr);
       trace.step("tf_publish");
-      if (sent && grasp == nullptr) NODELET_WARN_STREAM(noSealablePatchSummary(result) << "; no pose published");
+      if (sent && grasp == nullptr) {
+        NODELET_WARN_STREAM(noSealablePatchSummary(result, pipeline_->grasper()) << "; no pose published");
+      }
       trace.finish(cloud_msg->header, !sent ? "missing_tf" : grasp != nullptr ? "pose" : kNoSealablePatch);
     } catch (const PerceptionError& e) {
       refuse(&trace, cloud_msg->header, toString(e.code()), std::string(e.what()) + "; no pose published");
@@ -276,7 +280,7 @@ class GraspNodelet : public nodelet::Nodelet {
                                                               << " cy " << k.intrinsics.cy);
   }
 
-  // The ranked candidates, seal_aware's terms (when given and the strategy has them) and,
+  // The ranked candidates, seal_aware's terms (when given and the strategy predicts the seal) and,
   // when grasp is not null, its tool pose last. False when nothing was published (no
   // transform).
   bool publish(const std::vector<GraspCandidate>& candidates, const GraspCandidate* grasp,

@@ -19,6 +19,7 @@
 #include "bag_perception/pipeline.h"
 #include "bag_perception/presets.h"
 #include "bag_perception/report.h"
+#include "bag_perception/seal_aware_strategy.h"
 #include "bag_perception/stage_timer.h"
 
 namespace bp = bag_perception;
@@ -115,22 +116,22 @@ bp::Cloud::Ptr loadCloud(const std::string& path) {
 }
 
 // seal_aware's extras: every candidate's terms and what it worked on.
-void addSealInfo(const bp::GraspResult& grasp, const std::string& save_bag_path, nlohmann::json* out) {
+void addSealInfo(const bp::SealAwareExtras& seal, const std::string& save_bag_path, nlohmann::json* out) {
   (*out)["seal_aware"] = nlohmann::json::array();
-  for (const auto& t : grasp.seal_terms) (*out)["seal_aware"].push_back(bp::toJson(t));
-  (*out)["grasp_terms"] = bp::toJson(grasp.seal_terms.front());
-  const Eigen::Vector3f& com = grasp.seal_centre_of_mass;
-  if (!save_bag_path.empty()) pcl::io::savePCDFileBinary(save_bag_path + ".seal_body.pcd", *grasp.seal_body_cloud);
-  (*out)["seal_info"] = {{"support_removed", grasp.seal_support_removed},
-                         {"body_points", grasp.seal_body_cloud->size()},
-                         {"evaluated", grasp.seal_evaluated},
+  for (const auto& t : seal.terms) (*out)["seal_aware"].push_back(bp::toJson(t));
+  (*out)["grasp_terms"] = bp::toJson(seal.terms.front());
+  const Eigen::Vector3f& com = seal.centre_of_mass;
+  if (!save_bag_path.empty()) pcl::io::savePCDFileBinary(save_bag_path + ".seal_body.pcd", *seal.body_cloud);
+  (*out)["seal_info"] = {{"support_removed", seal.support_removed},
+                         {"body_points", seal.body_cloud->size()},
+                         {"evaluated", seal.evaluated},
                          {"centre_of_mass", {com.x(), com.y(), com.z()}}};
 }
 
 // "grasp": the candidate the Grasp nodelet would publish as its pose (graspToPublish), or
-// null with the cause and every listed candidate's reasons when seal_aware predicts that
+// null with the cause and every listed candidate's reasons when the strategy predicts that
 // none seals (an answer, not an error: exit code 0).
-void addGrasp(const bp::GraspResult& grasp, bp::Strategy strategy, nlohmann::json* out) {
+void addGrasp(const bp::GraspResult& grasp, const bp::GraspStrategy& strategy, nlohmann::json* out) {
   const bp::GraspCandidate* best = bp::graspToPublish(grasp, strategy, false);
   if (best != nullptr) {
     (*out)["grasp"] = bp::toJson(*best);
@@ -138,9 +139,11 @@ void addGrasp(const bp::GraspResult& grasp, bp::Strategy strategy, nlohmann::jso
   }
   (*out)["grasp"] = nullptr;
   (*out)["cause"] = bp::kNoSealablePatch;
-  (*out)["message"] = bp::noSealablePatchSummary(grasp);
+  (*out)["message"] = bp::noSealablePatchSummary(grasp, strategy);
   (*out)["reasons"] = nlohmann::json::array();
-  for (const auto& t : grasp.seal_terms) (*out)["reasons"].push_back(t.reasons);
+  if (const auto* seal = grasp.extrasAs<bp::SealAwareExtras>()) {
+    for (const auto& t : seal->terms) (*out)["reasons"].push_back(t.reasons);
+  }
 }
 
 nlohmann::json run(const Options& opt, const bp::PerceptionPipeline& pipeline) {
@@ -149,21 +152,21 @@ nlohmann::json run(const Options& opt, const bp::PerceptionPipeline& pipeline) {
   nlohmann::json out;
   out["cloud"] = {{"path", opt.pcd_path}, {"width", frames.front()->width}, {"height", frames.front()->height}};
   if (frames.size() > 1) out["fused_frames"] = frames.size();
-  out["strategy"] = bp::toString(pipeline.strategy());
+  out["strategy"] = pipeline.strategy();
   const bp::FrameResult r = pipeline.run(frames, opt.has_box ? std::optional<bp::PixelBox>(opt.box) : std::nullopt);
   if (r.box_grasp) {
     out["pixel"] = {r.box_grasp->pixel_u, r.box_grasp->pixel_v};
     out["table"] = nullptr;
   } else {
     const bp::PreprocessResult& pre = *r.preprocess;
-    if (pipeline.strategy() == bp::Strategy::kSealAware) addSealInfo(r.grasp, opt.save_bag_path, &out);
+    if (const auto* seal = r.grasp.extrasAs<bp::SealAwareExtras>()) addSealInfo(*seal, opt.save_bag_path, &out);
     out["table"] = bp::toJson(pre.table);
     if (!opt.save_bag_path.empty()) pcl::io::savePCDFileBinary(opt.save_bag_path, *pre.bag_cloud);
     out["counts"] = {{"valid", pre.valid_points}, {"above_table", pre.above_table_points},
                      {"voxels", pre.voxel_points}, {"kept", pre.kept_points},
                      {"clusters", pre.clusters}, {"bag", pre.bag_cloud->size()}};
   }
-  addGrasp(r.grasp, pipeline.strategy(), &out);
+  addGrasp(r.grasp, pipeline.grasper(), &out);
   if (opt.all_candidates) {
     out["candidates"] = nlohmann::json::array();
     for (const auto& c : r.grasp.candidates) out["candidates"].push_back(bp::toJson(c));
@@ -198,8 +201,12 @@ std::string buildConfig(const Options& opt, bp::PipelineConfig* config) {
     const std::string err = bp::setParameter(config, kv.first, kv.second);
     if (!err.empty()) return err;
   }
-  if (config->grasp.strategy == bp::Strategy::kYoloBox && !opt.has_box) return "yolo_box needs --box";
-  return bp::validate(*config);
+  const std::string problem = bp::validate(*config);
+  if (!problem.empty()) return problem;
+  if (bp::strategyNamed(config->grasp.strategy).inputs().box_required && !opt.has_box) {
+    return config->grasp.strategy + " needs --box";
+  }
+  return "";
 }
 
 // Bad arguments and a refused preset or parameter: the message and usage, exit code 2.

@@ -119,7 +119,7 @@ void timeInterleaved(const bp::Cloud::ConstPtr& cloud, int repeat, Pacer pacer, 
 }
 
 nlohmann::json toRow(const StrategyRun& run) {
-  nlohmann::json row = {{"strategy", bp::toString(run.pipeline.strategy())},
+  nlohmann::json row = {{"strategy", run.pipeline.strategy()},
                         {"keep_nearest_fraction", run.pipeline.config().preprocess.keep_nearest_fraction}};
   if (!run.error.empty()) {
     row["error"] = run.error;
@@ -157,7 +157,7 @@ std::vector<StrategyRun> benchRuns(const std::string& only) {
   std::vector<StrategyRun> runs;
   for (const auto& p : plan) {
     bp::PerceptionPipeline pipeline(presetConfig(p.first, p.second));
-    if (only.empty() || bp::toString(pipeline.strategy()) == only) runs.push_back({pipeline, {}, {}, {}, {}});
+    if (only.empty() || pipeline.strategy() == only) runs.push_back({pipeline, {}, {}, {}, {}});
   }
   return runs;
 }

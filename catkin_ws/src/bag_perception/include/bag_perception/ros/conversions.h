@@ -57,7 +57,7 @@ PlaneModel fromMsg(const bag_msgs::PlaneCoefficients& msg);
 // Candidates expressed in the target frame: positions by the full transform, normals and
 // orientations by its rotation. `target_from_cloud` maps cloud-frame points to the target.
 // Each candidate's tool_pose is approachPose's pose of it.
-bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, Strategy strategy,
+bag_msgs::GraspCandidates toMsg(const std::vector<GraspCandidate>& candidates, const std::string& strategy,
                                 const Eigen::Isometry3d& target_from_cloud,
                                 const std_msgs::Header& target_header);
 
