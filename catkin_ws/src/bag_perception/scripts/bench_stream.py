@@ -30,9 +30,26 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[4]
-STRATEGIES = [("NE", "grasp_ne", "normal_error", "preprocess"), ("ZE", "grasp_ze", "z_error", "preprocess"),
-              ("ASCC", "grasp_ascc", "ascc", "preprocess"), ("YG", "grasp_yg", "yolo_box", None),
-              ("SA", "grasp_sa", "seal_aware", "preprocess/seal_aware")]
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+from bag_perception.methods import load_methods, perceptions  # noqa: E402
+
+# The strategy that reads the camera's organized cloud and the detector's boxes, no Preprocess.
+BOX_STRATEGY = "yolo_box"
+
+
+def stream_methods():
+    """(label, Grasp node, method, the Preprocess output it reads) of every perception the
+    session shares (method files with reads: shared): none for the box strategy, an extra
+    output of the one Preprocess for a method that keeps another nearest fraction."""
+    out = []
+    for name, m in perceptions([m for m in load_methods() if m.reads == "shared"]).items():
+        pre = None if m.strategy == BOX_STRATEGY else (f"preprocess/{name}" if "keep_nearest_fraction" in m.parameters
+                                                        else "preprocess")
+        out.append((m.label, "grasp_" + m.label.lower(), name, pre))
+    return out
+
+
+STRATEGIES = stream_methods()
 SCENES = [(size, tilt, orient) for size in ("small", "big") for tilt in (0, 30) for orient in (0, 90)]
 PCL_ROS_LIBS = ("filters", "segmentation")
 MANAGER_CPU, OTHER_CPU = "1", "0"
@@ -182,7 +199,8 @@ def perception_nodelets(ps, manager, only=None):
     Preprocess of its preset, as it is deployed."""
     chosen = [s for s in STRATEGIES if only in (None, s[0])]
     if only is None:
-        load(ps, manager, "bag_perception/Preprocess", "preprocess", "_extra_outputs:=[seal_aware]")
+        extra = [s[2] for s in STRATEGIES if s[3] and s[3] != "preprocess"]
+        load(ps, manager, "bag_perception/Preprocess", "preprocess", f"_extra_outputs:=[{','.join(extra)}]")
     elif chosen[0][3]:
         load(ps, manager, "bag_perception/Preprocess", "preprocess", f"_preset:={chosen[0][2]}")
     for label, node, strategy, pre in chosen:
