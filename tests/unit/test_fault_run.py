@@ -39,7 +39,7 @@ def test_fault_run_grid_uses_dev_seeds():
 
 def test_required_nodes_follow_the_session():
     assert required_nodes("yolo_box") == {"perception_manager", "preprocess", "grasp_yg", "detector"}
-    assert required_nodes("seal_aware_fused") == {"perception_manager", "preprocess_fused", "grasp_sa_fused"}
+    assert required_nodes("seal_aware+fusion") == {"perception_manager", "preprocess_fused", "grasp_sa_fused"}
     names = {name for name, _ in session_commands(list({s for s, _ in METHODS.values()}), 25.0)}
     for strategy, _ in METHODS.values():
         assert required_nodes(strategy) <= names
