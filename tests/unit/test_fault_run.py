@@ -9,10 +9,11 @@ from bag_experiment.fault_driver import BoundedProxy, CallTimeout, FaultTolerant
 
 from bag_experiment.faults import (FAULT_FIELDS, Fault, account, fault_report, fault_schedule, fault_windows,
                                    name_cause, read_rows, required_nodes, write_rows)
-from bag_experiment.grid import BEYOND_METHODS, PAPER_METHODS, check_purpose, purpose_base, quick_grid
+from bag_experiment.grid import check_purpose, purpose_base, quick_grid
+from bag_experiment.methods import experiment_methods, method_table
 from bag_experiment.session import Session, session_commands
 
-METHODS = dict(PAPER_METHODS, **BEYOND_METHODS)
+METHODS = method_table(experiment_methods())
 
 
 def test_schedule_spreads_one_fault_per_node_inside_the_grid():
@@ -38,7 +39,7 @@ def test_fault_run_grid_uses_dev_seeds():
 
 def test_required_nodes_follow_the_session():
     assert required_nodes("yolo_box") == {"perception_manager", "preprocess", "grasp_yg", "detector"}
-    assert required_nodes("seal_aware_fused") == {"perception_manager", "preprocess_sa_fu", "grasp_sa_fu"}
+    assert required_nodes("seal_aware+fusion") == {"perception_manager", "preprocess_sa_fu", "grasp_sa_fu"}
     names = {name for name, _ in session_commands(list({s for s, _ in METHODS.values()}), 25.0)}
     for strategy, _ in METHODS.values():
         assert required_nodes(strategy) <= names

@@ -10,48 +10,47 @@ import subprocess
 import tempfile
 import time
 from pathlib import Path
-from types import SimpleNamespace
+import dataclasses
+import sys
 
-import yaml
 from bagpick_session.description import expand
 from stream_frames import camera_tf_args
 
-CONFIG_DIR = Path(__file__).resolve().parents[1] / "config"
-# The methods the bench streams, as (report label, preset of bag_perception/config).
-BENCH_METHODS = (("NE", "normal_error"), ("ZE", "z_error"), ("ASCC", "ascc"), ("YG", "yolo_box"), ("SA", "seal_aware"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))  # bag_perception.methods, uninstalled too
+from bag_perception.methods import load_methods, perceptions  # noqa: E402
+
+
+def bench_methods():
+    """The methods the bench streams: every perception the session shares (the method files
+    with reads: shared), by the method that owns it, in report order."""
+    return list(perceptions([m for m in load_methods() if m.reads == "shared"]).values())
+
+
 PCL_ROS_LIBS = ("filters", "segmentation")
 MANAGER_CPU, OTHER_CPU = "1", "0"
 MANAGER = "perception_manager"
 GRASP, PREPROCESS = "bag_perception/Grasp", "bag_perception/Preprocess"
 
 
-def preset_method(label, preset, reads="shared"):
-    """A method as the session description reads it, from the preset file."""
-    parameters = yaml.safe_load((CONFIG_DIR / f"{preset}.yaml").read_text()) or {}
-    return SimpleNamespace(name=preset, label=label, reads=reads, fusion_frames=int(parameters.get("fusion_frames", 1)),
-                           parameters=parameters, path=CONFIG_DIR / f"{preset}.yaml")
-
-
 def perception_nodes(only=None):
     """The perception nodelets of the session: every bench method on the shared Preprocess,
     or (`only`, a label) that method alone on a Preprocess of its preset, as it is deployed."""
-    methods = [preset_method(label, preset, "shared" if only is None else "own")
-               for label, preset in BENCH_METHODS if only in (None, label)]
+    methods = [m if only is None else dataclasses.replace(m, reads="own")
+               for m in bench_methods() if only in (None, m.label)]
     return [n for n in expand(methods) if n.manager == MANAGER]
 
 
 def detector_node():
     """The detector's rosrun line, as the session starts it for a method that takes boxes."""
-    methods = [preset_method(label, preset) for label, preset in BENCH_METHODS]
-    return next(n for n in expand(methods) if n.name == "detector")
+    return next(n for n in expand(bench_methods()) if n.name == "detector")
 
 
 def strategies():
     """(label, Grasp node, preset, Preprocess node or None) per bench method, as the shared
     session names them (None: the method reads the camera's organized cloud)."""
     grasps = {n.methods[0]: n for n in perception_nodes() if n.nodelet == GRASP}
-    return [(label, grasps[preset].name, preset, None if grasps[preset].camera_cloud else grasps[preset].preprocess)
-            for label, preset in BENCH_METHODS]
+    return [(m.label, grasps[m.name].name, m.name, None if grasps[m.name].camera_cloud else grasps[m.name].preprocess)
+            for m in bench_methods()]
 
 
 STRATEGIES = strategies()

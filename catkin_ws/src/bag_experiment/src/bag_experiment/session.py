@@ -10,8 +10,8 @@ from pathlib import Path
 
 from bagpick_session.description import expand
 
-from .grid import BEYOND_METHODS, PAPER_METHODS, SHORT
-from .presets import PRESET_DIR, fusion_frames, load_preset, scene_parameters
+from .methods import experiment_methods
+from .presets import scene_parameters
 
 # s the controller may wait for the oracle (its service and its answer) per contact; the
 # trial driver's pick deadline must exceed it for every contact a method makes.
@@ -20,22 +20,19 @@ EXIT_TIMEOUT = 5.0  # s for a node to exit after SIGKILL
 GRASP_NODELET, MANAGER = "bag_perception/Grasp", "perception_manager"
 
 
-class PresetMethod:
-    """A method as the session description reads it, made from bag_perception's preset of
-    its perception strategy: a preset that fuses frames reads a Preprocess of its own, the
-    others the shared one (its label: the first method of the grid that runs on it)."""
-
-    def __init__(self, preset):
-        self.name, self.path = preset, PRESET_DIR / f"{preset}.yaml"
-        self.parameters = load_preset(preset)
-        self.fusion_frames = fusion_frames(preset)
-        self.reads = "fused" if self.fusion_frames > 1 else "shared"
-        self.label = next(SHORT[m] for m, (s, _) in {**PAPER_METHODS, **BEYOND_METHODS}.items() if s == preset)
+def perception_methods(strategies):
+    """The method files that own these perceptions (bag_perception.methods), as the session
+    description expands them: one Grasp nodelet per distinct perception."""
+    owners = {m.name: m for m in experiment_methods() if m.perception == m.name}
+    unknown = [s for s in strategies if s not in owners]
+    if unknown:
+        raise ValueError(f"no method file owns the perception {unknown}; known: {sorted(owners)}")
+    return [owners[s] for s in strategies]
 
 
 def session_nodes(strategies, time_scale):
     """The session's nodes (bagpick_session's description) for these perception strategies."""
-    return expand([PresetMethod(s) for s in strategies], time_scale=time_scale,
+    return expand(perception_methods(strategies), time_scale=time_scale,
                   oracle_timeout=CONTROLLER_ORACLE_TIMEOUT, scene_parameters=scene_parameters)
 
 
@@ -54,9 +51,9 @@ def preprocess_node(strategy):
     return next(n.preprocess for n in session_nodes([strategy], 1) if n.nodelet == GRASP_NODELET)
 
 
-ALL_STRATEGIES = list(dict.fromkeys(s for s, _ in {**PAPER_METHODS, **BEYOND_METHODS}.values()))
+ALL_STRATEGIES = list(dict.fromkeys(m.perception for m in experiment_methods()))
 STRATEGY_NODES = grasp_nodes(ALL_STRATEGIES)
-FUSION_FRAMES = fusion_frames("seal_aware_fused")
+FUSION_FRAMES = max(m.fusion_frames for m in experiment_methods())
 
 
 def _reaped(proc):
