@@ -21,8 +21,10 @@ catkin_package(
   CATKIN_DEPENDS roscpp bag_msgs std_msgs geometry_msgs sensor_msgs trajectory_msgs tf2 tf2_ros
   DEPENDS orocos_kdl urdfdom)
 
-# ---- The cause table (name <-> code) from bag_msgs/msg/PickCause.msg, the one list of
-# causes; generated here so that the core needs no ROS headers.
+# ---- The causes from bag_msgs/msg/PickCause.msg, the one list of causes, generated here
+# so that the core needs no ROS headers: the enum Cause (a public header) and its name
+# table (the core's own). A constant FOO_BAR = n becomes Cause::kFooBar = n, named "foo_bar";
+# NONE is success, named "".
 set(UR5SC_CAUSE_MSG "")
 foreach(f ${bag_msgs_MESSAGE_FILES})
   if(f MATCHES "/PickCause\\.msg$")
@@ -34,16 +36,28 @@ if(NOT UR5SC_CAUSE_MSG)
 endif()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${UR5SC_CAUSE_MSG}")
 file(STRINGS "${UR5SC_CAUSE_MSG}" _cause_lines REGEX "^uint8 +[A-Z_]+ *= *[0-9]+")
+set(UR5SC_CAUSE_ENUMERATORS "")
 set(UR5SC_CAUSE_ENTRIES "")
 foreach(line ${_cause_lines})
   string(REGEX REPLACE "^uint8 +([A-Z_]+) *= *([0-9]+).*$" "\\1" _name "${line}")
   string(REGEX REPLACE "^uint8 +([A-Z_]+) *= *([0-9]+).*$" "\\2" _code "${line}")
   string(TOLOWER "${_name}" _lname)
+  string(REPLACE "_" ";" _words "${_lname}")
+  set(_enumerator "k")
+  foreach(w ${_words})
+    string(SUBSTRING "${w}" 0 1 _first)
+    string(SUBSTRING "${w}" 1 -1 _rest)
+    string(TOUPPER "${_first}" _first)
+    string(APPEND _enumerator "${_first}${_rest}")
+  endforeach()
   if(_name STREQUAL "NONE")
     set(_lname "")
   endif()
-  string(APPEND UR5SC_CAUSE_ENTRIES "    {\"${_lname}\", ${_code}},\n")
+  string(APPEND UR5SC_CAUSE_ENUMERATORS "  ${_enumerator} = ${_code},\n")
+  string(APPEND UR5SC_CAUSE_ENTRIES "    {\"${_lname}\", Cause::${_enumerator}},\n")
 endforeach()
+set(UR5SC_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
+configure_file(src/pick_cause.h.in ${UR5SC_GENERATED_INCLUDE}/ur5_suction_control/pick_cause.h @ONLY)
 configure_file(src/cause_table.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cause_table.inc @ONLY)
 
 # ---- ROS-free core: KDL + urdfdom + Eigen + yaml-cpp (+ POSIX sockets for URScript)
@@ -51,7 +65,7 @@ add_library(${PROJECT_NAME}_core
   src/causes.cpp src/config.cpp src/types.cpp src/ur_dh.cpp src/robot_model.cpp src/ik_solver.cpp src/checks.cpp
   src/trajectory.cpp src/sim_backend.cpp src/pick_sequence.cpp src/pick_run.cpp src/pick_states.cpp src/vacuum_switch.cpp
   src/urscript_backend.cpp src/ur_rt_packet.cpp)
-target_include_directories(${PROJECT_NAME}_core PUBLIC include
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${UR5SC_GENERATED_INCLUDE}
   ${EIGEN3_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS} ${urdfdom_INCLUDE_DIRS})
 target_include_directories(${PROJECT_NAME}_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(${PROJECT_NAME}_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES}
@@ -78,6 +92,7 @@ install(TARGETS ${PROJECT_NAME}_core ik_cli ik_bench controller_node
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES ${UR5SC_GENERATED_INCLUDE}/ur5_suction_control/pick_cause.h DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY urdf config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
@@ -98,7 +113,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_urscript ${PROJECT_NAME}_core)
   catkin_add_gtest(test_urscript_modes test/test_urscript_modes.cpp test/gtest_main.cpp)
   target_link_libraries(test_urscript_modes ${PROJECT_NAME}_core)
-  catkin_add_gtest(test_readme_parameters test/test_readme_parameters.cpp test/gtest_main.cpp)
+  # The node's parameter reading (src/ros/node_params.cpp) on a table, no master.
+  catkin_add_gtest(test_readme_parameters test/test_readme_parameters.cpp src/ros/node_params.cpp test/gtest_main.cpp)
+  target_include_directories(test_readme_parameters PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_readme_parameters ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  add_dependencies(test_readme_parameters ${catkin_EXPORTED_TARGETS})
   target_compile_definitions(test_readme_parameters PRIVATE UR5SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   catkin_add_gtest(test_config test/test_config.cpp test/gtest_main.cpp)
   target_link_libraries(test_config ${PROJECT_NAME}_core)
@@ -108,7 +127,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_busy_guard ${PROJECT_NAME}_core)
   catkin_add_gtest(test_causes test/test_causes.cpp test/gtest_main.cpp)
   target_link_libraries(test_causes ${PROJECT_NAME}_core)
-  target_compile_definitions(test_causes PRIVATE UR5SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(test_causes PRIVATE UR5SC_CAUSE_MSG="${UR5SC_CAUSE_MSG}")
   # Our URDF->KDL conversion against Debian's kdl_parser (which links roscpp: test only).
   catkin_add_gtest(test_kdl_parser_equivalence test/test_kdl_parser_equivalence.cpp test/gtest_main.cpp)
   target_include_directories(test_kdl_parser_equivalence PRIVATE ${kdl_parser_INCLUDE_DIRS})

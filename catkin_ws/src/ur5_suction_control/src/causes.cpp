@@ -4,28 +4,34 @@ namespace ur5sc {
 namespace {
 struct CauseEntry {
   const char* name;
-  std::uint8_t code;
+  Cause cause;
 };
 constexpr CauseEntry kCauses[] = {
 #include "cause_table.inc"
 };
 }  // namespace
 
-std::uint8_t causeCode(const std::string& name) {
+std::string causeName(Cause cause) {
   for (const auto& c : kCauses)
-    if (name == c.name) return c.code;
-  return kCauseUnknown;
-}
-
-std::string causeName(std::uint8_t code) {
-  for (const auto& c : kCauses)
-    if (code == c.code) return c.name;
+    if (cause == c.cause) return c.name;
   return "unknown";
 }
 
-std::vector<std::string> causeNames() {
-  std::vector<std::string> out;
-  for (const auto& c : kCauses) out.push_back(c.name);
+Cause causeFromName(const std::string& name) {
+  for (const auto& c : kCauses)
+    if (name == c.name) return c.cause;
+  return Cause::kUnknown;
+}
+
+Cause causeFromCode(std::uint8_t code) {
+  for (const auto& c : kCauses)
+    if (code == causeCode(c.cause)) return c.cause;
+  return Cause::kUnknown;
+}
+
+std::vector<Cause> allCauses() {
+  std::vector<Cause> out;
+  for (const auto& c : kCauses) out.push_back(c.cause);
   return out;
 }
 

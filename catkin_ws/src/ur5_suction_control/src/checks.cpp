@@ -39,18 +39,18 @@ Status checkSingularity(const RobotModel& model, const JointVector& q,
                         const SingularityConfig& cfg, const DhParams& dh) {
   const SingularityMeasures m = singularityMeasures(model, q, dh);
   if (m.abs_sin_q5 < cfg.min_abs_sin_q5)
-    return Status::Fail("singular", fmt("wrist singularity: |sin q5| = %.4f < %.4f",
+    return Status::Fail(Cause::kSingular, fmt("wrist singularity: |sin q5| = %.4f < %.4f",
                                         m.abs_sin_q5, cfg.min_abs_sin_q5));
   if (m.abs_sin_q3 < cfg.min_abs_sin_q3)
-    return Status::Fail("singular", fmt("elbow singularity: |sin q3| = %.4f < %.4f",
+    return Status::Fail(Cause::kSingular, fmt("elbow singularity: |sin q3| = %.4f < %.4f",
                                         m.abs_sin_q3, cfg.min_abs_sin_q3));
   if (m.wrist_center_radius < cfg.min_wrist_center_radius)
-    return Status::Fail("singular",
+    return Status::Fail(Cause::kSingular,
                         fmt("shoulder singularity: wrist centre %.4f m from the joint-1 "
                             "axis < %.4f m",
                             m.wrist_center_radius, cfg.min_wrist_center_radius));
   if (m.manipulability < cfg.min_manipulability)
-    return Status::Fail("singular", fmt("manipulability %.2e < %.2e", m.manipulability,
+    return Status::Fail(Cause::kSingular, fmt("manipulability %.2e < %.2e", m.manipulability,
                                         cfg.min_manipulability));
   return Status::Ok();
 }
@@ -94,7 +94,7 @@ Status CollisionChecker::check(const JointVector& q) const {
     if (!table_exempt_[i]) {
       const double zmin = std::min(a.z(), b.z()) - c.radius;
       if (zmin < cfg_.table_z + cfg_.margin)
-        return Status::Fail("collision",
+        return Status::Fail(Cause::kCollision,
                             "link " + c.link + " reaches the table plane (lowest point z = " +
                                 std::to_string(zmin) + " m, margin " +
                                 std::to_string(cfg_.margin) + " m)");
@@ -102,7 +102,7 @@ Status CollisionChecker::check(const JointVector& q) const {
     for (const Box& box : cfg_.boxes) {
       const double d = segmentBoxDistance(a, b, box);
       if (d < r)
-        return Status::Fail("collision", "link " + c.link + " hits box '" + box.name +
+        return Status::Fail(Cause::kCollision, "link " + c.link + " hits box '" + box.name +
                                              "' (clearance " + std::to_string(d - c.radius) +
                                              " m < margin " + std::to_string(cfg_.margin) +
                                              " m)");
@@ -133,15 +133,15 @@ SafetyEnvelope::SafetyEnvelope(std::shared_ptr<const RobotModel> model, const Sa
 
 Status SafetyEnvelope::checkTarget(const Pose& tcp) const {
   const Eigen::Vector3d p = tcp.translation();
-  if (!tcp.matrix().allFinite()) return Status::Fail("invalid_input", "target is not finite");
+  if (!tcp.matrix().allFinite()) return Status::Fail(Cause::kInvalidInput, "target is not finite");
   if (p.z() < cfg_.table_z + cfg_.min_tcp_height)
-    return Status::Fail("below_table", "TCP target z = " + std::to_string(p.z()) +
+    return Status::Fail(Cause::kBelowTable, "TCP target z = " + std::to_string(p.z()) +
                                            " m is below the table plane + min height (" +
                                            std::to_string(cfg_.table_z + cfg_.min_tcp_height) +
                                            " m)");
   for (int i = 0; i < 3; ++i)
     if (p[i] < cfg_.workspace_min[i] || p[i] > cfg_.workspace_max[i])
-      return Status::Fail("outside_workspace",
+      return Status::Fail(Cause::kOutsideWorkspace,
                           "TCP target (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) +
                               ", " + std::to_string(p.z()) +
                               ") is outside the configured workspace box");
@@ -150,11 +150,11 @@ Status SafetyEnvelope::checkTarget(const Pose& tcp) const {
 
 Status SafetyEnvelope::checkTrajectory(const Trajectory& traj) const {
   const size_t n = traj.t.size();
-  if (n == 0 || traj.q.size() != n) return Status::Fail("invalid_input", "empty trajectory");
+  if (n == 0 || traj.q.size() != n) return Status::Fail(Cause::kInvalidInput, "empty trajectory");
   for (size_t i = 0; i < n; ++i) {
-    if (!traj.q[i].allFinite()) return Status::Fail("invalid_input", "non-finite joints");
+    if (!traj.q[i].allFinite()) return Status::Fail(Cause::kInvalidInput, "non-finite joints");
     if (!model_->withinLimits(traj.q[i], 1e-9))
-      return Status::Fail("unreachable", "trajectory sample outside the joint limits");
+      return Status::Fail(Cause::kUnreachable, "trajectory sample outside the joint limits");
     Status s = checkTarget(model_->fk(traj.q[i]));
     if (!s.ok) {
       s.detail = "trajectory '" + traj.name + "' sample " + std::to_string(i) + ": " + s.detail;
@@ -162,11 +162,11 @@ Status SafetyEnvelope::checkTrajectory(const Trajectory& traj) const {
     }
     if (i > 0) {
       const double dt = traj.t[i] - traj.t[i - 1];
-      if (!(dt > 0)) return Status::Fail("invalid_input", "trajectory time not increasing");
+      if (!(dt > 0)) return Status::Fail(Cause::kInvalidInput, "trajectory time not increasing");
       const JointVector v = (traj.q[i] - traj.q[i - 1]) / dt;
       for (int j = 0; j < kDof; ++j)
         if (std::fabs(v[j]) > vmax_[j] * (1 + 1e-6) + 1e-9)
-          return Status::Fail("speed_limit", "trajectory '" + traj.name + "' joint " +
+          return Status::Fail(Cause::kSpeedLimit, "trajectory '" + traj.name + "' joint " +
                                                  std::to_string(j + 1) + " at " +
                                                  std::to_string(std::fabs(v[j])) +
                                                  " rad/s exceeds " + std::to_string(vmax_[j]));
@@ -177,22 +177,22 @@ Status SafetyEnvelope::checkTrajectory(const Trajectory& traj) const {
 
 Status checkApproachDirection(const Eigen::Vector3d& approach, double max_tilt) {
   const double n = approach.norm();
-  if (!std::isfinite(n) || n < 1e-9) return Status::Fail("invalid_input", "approach direction is not a vector");
+  if (!std::isfinite(n) || n < 1e-9) return Status::Fail(Cause::kInvalidInput, "approach direction is not a vector");
   const double tilt = std::acos(std::clamp(-approach.z() / n, -1.0, 1.0));
   if (tilt <= max_tilt) return Status::Ok();
-  return Status::Fail("approach_not_downward",
+  return Status::Fail(Cause::kApproachNotDownward,
                       "cup axis " + std::to_string(tilt * 180.0 / M_PI) + " deg from straight down (limit " +
                           std::to_string(max_tilt * 180.0 / M_PI) + " deg)");
 }
 
 Status checkJointState(const StateSample& s, const RobotModel& model, double max_age) {
-  if (!s.plausible) return Status::Fail("implausible_state", "robot state rejected: " + s.why);
+  if (!s.plausible) return Status::Fail(Cause::kImplausibleState, "robot state rejected: " + s.why);
   if (!(s.age <= max_age))
-    return Status::Fail("stale_state", "robot state is " + std::to_string(s.age) + " s old (limit " +
+    return Status::Fail(Cause::kStaleState, "robot state is " + std::to_string(s.age) + " s old (limit " +
                                            std::to_string(max_age) + " s)" + (s.why.empty() ? "" : ": " + s.why));
-  if (!s.q.allFinite()) return Status::Fail("implausible_state", "robot state has non-finite joints");
+  if (!s.q.allFinite()) return Status::Fail(Cause::kImplausibleState, "robot state has non-finite joints");
   if (!model.withinLimits(s.q, 1e-6))
-    return Status::Fail("implausible_state", "robot state " + formatJoints(s.q) + " outside the joint limits");
+    return Status::Fail(Cause::kImplausibleState, "robot state " + formatJoints(s.q) + " outside the joint limits");
   return Status::Ok();
 }
 

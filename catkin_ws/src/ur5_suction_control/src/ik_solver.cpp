@@ -128,7 +128,7 @@ std::vector<JointVector> IkSolver::solveAll(const Pose& target, const JointVecto
 IkResult IkSolver::solve(const Pose& target, const JointVector& current) {
   IkResult r;
   if (!target.matrix().allFinite()) {
-    r.cause = "invalid_input";
+    r.cause = Cause::kInvalidInput;
     r.detail = "IK target is not finite";
     return r;
   }
@@ -148,7 +148,7 @@ IkResult IkSolver::solve(const Pose& target, const JointVector& current) {
   }
   r.num_solutions = static_cast<int>(sols.size());
   if (sols.empty()) {
-    r.cause = "unreachable";
+    r.cause = Cause::kUnreachable;
     const Eigen::Vector3d p = target.translation();
     r.detail = "no IK solution within joint limits for TCP at (" + std::to_string(p.x()) +
                ", " + std::to_string(p.y()) + ", " + std::to_string(p.z()) + ")";

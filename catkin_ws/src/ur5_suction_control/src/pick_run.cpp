@@ -8,8 +8,8 @@ namespace ur5sc {
 PickRun::PickRun(PickSequencer& seq, const std::vector<Pose>& grasps, Backend& b, int max_contacts)
     : seq_(seq), pc_(seq.cfg_.pick), grasps_(grasps), b_(b), max_contacts_(max_contacts), t0_(b.now()) {}
 
-std::string PickRun::sealVerdictCause() const {
-  return seq_.world_ != nullptr ? seq_.world_->sealVerdictCause() : "";
+Cause PickRun::sealVerdictCause() const {
+  return seq_.world_ != nullptr ? seq_.world_->sealVerdictCause() : Cause::kNone;
 }
 
 PickOutcome PickRun::run() {
@@ -28,13 +28,13 @@ PickOutcome PickRun::run() {
 // Whatever threw, the pick ends here with the vacuum defined: kept on while a bag is
 // carried (held until released), else off.
 PickOutcome PickRun::failThrown(PickState s, const std::string& what) {
-  Status st = Status::Fail("pick_exception", "threw in state " + stateName(s) + ": " + what);
+  Status st = Status::Fail(Cause::kPickException, "threw in state " + stateName(s) + ": " + what);
   if (carrying_) {
     seq_.vacuum_.hold();
     st.detail += "; vacuum kept ON: the bag may hang on the cup where the arm stopped";
   } else if (seq_.vacuum_.state() != VacuumState::Off) {
     const Status off = seq_.vacuum_.off(b_);
-    st.detail += off.ok ? "; vacuum switched off" : "; " + off.cause + ": " + off.detail;
+    st.detail += off.ok ? "; vacuum switched off" : "; " + causeName(off.cause) + ": " + off.detail;
   }
   fail(st, stateName(s));
   return out_;
@@ -61,7 +61,7 @@ void PickRun::record(int index, const std::string& step, const Status& st, bool 
   AttemptRecord a;
   a.grasp_index = index;
   a.step = step;
-  a.cause = st.ok ? "" : st.cause;
+  a.cause = st.ok ? Cause::kNone : st.cause;
   a.detail = st.detail;
   a.contact = contact;
   if (contact) a.oracle_cause = sealVerdictCause();
@@ -82,7 +82,7 @@ PickEvent PickRun::fail(const Status& st, const std::string& step) {
   if (out_.seal_attempts > 1) {
     out_.detail += "; " + std::to_string(out_.seal_attempts) + " seal attempts:";
     for (const auto& a : out_.records)
-      if (a.contact) out_.detail += " grasp " + std::to_string(a.grasp_index) + " " + a.cause + ";";
+      if (a.contact) out_.detail += " grasp " + std::to_string(a.grasp_index) + " " + causeName(a.cause) + ";";
   }
   out_.cycle_time = b_.now() - t0_;
   return PickEvent::Failed;
@@ -147,7 +147,7 @@ PickEvent PickRun::vacuumOn() {
   // The switch turned the vacuum off again: back off the bag along the normal, as after no seal.
   if (seq_.vacuum_.state() == VacuumState::Off) {
     const Status r = seq_.exec(b_, plan_.retreat_line, ExecOptions());
-    s.detail += r.ok ? "; retreated to the pre-grasp pose" : "; retreat failed: " + r.cause + " " + r.detail;
+    s.detail += r.ok ? "; retreated to the pre-grasp pose" : "; retreat failed: " + causeName(r.cause) + " " + r.detail;
   }
   return failAttempt(s, "vacuum_on", true, 0.0);
 }
@@ -168,7 +168,7 @@ PickEvent PickRun::sealWait() {
     // releasing here drops nothing; the arm stays where it is.
     Status f = s;
     const Status off = vacuumOff();
-    if (!off.ok) f.detail += "; " + off.cause + ": " + off.detail;
+    if (!off.ok) f.detail += "; " + causeName(off.cause) + ": " + off.detail;
     return failAttempt(f, "seal", true, pressure_);
   }
   return pressure_ < pc_.seal_pressure_threshold ? PickEvent::SealFailed : PickEvent::Ok;
@@ -177,10 +177,10 @@ PickEvent PickRun::sealWait() {
 Status PickRun::sealFailure() const {
   const double p = pressure_;
   if (p < pc_.no_seal_pressure)
-    return Status::Fail("no_seal", "vacuum pressure " + std::to_string(p) + " Pa after " +
+    return Status::Fail(Cause::kNoSeal, "vacuum pressure " + std::to_string(p) + " Pa after " +
                                        std::to_string(pc_.seal_timeout) + " s (no seal below " +
                                        std::to_string(pc_.no_seal_pressure) + " Pa)");
-  return Status::Fail("timeout", "vacuum pressure " + std::to_string(p) + " Pa did not reach the seal threshold " +
+  return Status::Fail(Cause::kTimeout, "vacuum pressure " + std::to_string(p) + " Pa did not reach the seal threshold " +
                                      std::to_string(pc_.seal_pressure_threshold) + " Pa within " +
                                      std::to_string(pc_.seal_timeout) + " s");
 }
@@ -192,7 +192,7 @@ PickEvent PickRun::retreat() {
   if (!off.ok) return failAttempt(off, "seal", true, pressure_);  // no motion with the vacuum in doubt
   const Status r = seq_.exec(b_, plan_.retreat_line, ExecOptions());
   Status f = sealFailure();
-  if (!r.ok) f.detail += "; retreat failed: " + r.cause + " " + r.detail;
+  if (!r.ok) f.detail += "; retreat failed: " + causeName(r.cause) + " " + r.detail;
   Status recorded = f;
   if (!diag.empty()) recorded.detail += " [" + diag + "]";
   const int gi = out_.grasp_index;
@@ -233,7 +233,7 @@ PickEvent PickRun::home() {
 
 void PickRun::succeed() {
   out_.success = true;
-  out_.cause.clear();
+  out_.cause = Cause::kNone;
   out_.failed_step.clear();
   out_.detail = "picked with grasp " + std::to_string(out_.grasp_index) + " of " + std::to_string(grasps_.size());
   if (out_.seal_attempts > 1)

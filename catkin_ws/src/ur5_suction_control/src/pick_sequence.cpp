@@ -38,7 +38,7 @@ Status PickSequencer::planJointMove(const std::string& name, const JointVector& 
   const std::vector<JointVector> sols = ik_.solveAll(target, from);
   if (sols.empty()) {
     const IkResult r = ik_.solve(target, from);  // with random restarts
-    if (!r.ok) return Status::Fail("unreachable", r.detail);
+    if (!r.ok) return Status::Fail(Cause::kUnreachable, r.detail);
     q_end = r.q;
     return planJointMoveTo(name, from, q_end, out);
   }
@@ -73,7 +73,7 @@ Status PickSequencer::plan(const Pose& grasp, const JointVector& q0, PickPlan& p
   step = "input";
   if (!grasp.matrix().allFinite() ||
       std::fabs(grasp.linear().determinant() - 1.0) > 1e-6)
-    return Status::Fail("invalid_input", "grasp pose is not finite or not a rotation");
+    return Status::Fail(Cause::kInvalidInput, "grasp pose is not finite or not a rotation");
   p.grasp = grasp;
   p.approach = grasp.linear().col(2);
   step = "grasp";
@@ -103,7 +103,7 @@ Status PickSequencer::plan(const Pose& grasp, const JointVector& q0, PickPlan& p
   if (!(s = planCartesian("lift", q_pushed, p.lifted, 0.0, p.lift_line)).ok) return s;
   step = "home";
   if (!model_->withinLimits(cfg_.pick.home_joints))
-    return Status::Fail("unreachable", "home_joints outside the joint limits");
+    return Status::Fail(Cause::kUnreachable, "home_joints outside the joint limits");
   if (!(s = safety_.checkTarget(model_->fk(cfg_.pick.home_joints))).ok) return s;
   return planPlaceAndHome(p, step);
 }
@@ -119,7 +119,7 @@ Status PickSequencer::planPlaceAndHome(PickPlan& p, std::string& step) {
   std::vector<JointVector> sols = ik_.solveAll(p.place, from);
   if (sols.empty()) {
     const IkResult r = ik_.solve(p.place, from);  // with random restarts
-    if (!r.ok) return Status::Fail("unreachable", r.detail);
+    if (!r.ok) return Status::Fail(Cause::kUnreachable, r.detail);
     sols.push_back(r.q);
   }
   Status first;
@@ -158,7 +158,7 @@ Status PickSequencer::currentState(Backend& b, JointVector& q) const {
 Status PickSequencer::vacuumGate(const Trajectory& tr, const ExecOptions& opts) const {
   const VacuumState v = vacuum_.state();
   if (opts.holding ? v == VacuumState::On : v == VacuumState::Off) return Status::Ok();
-  return Status::Fail("vacuum_fault", "'" + tr.name + "' not sent: the vacuum is " + vacuum_.describe() +
+  return Status::Fail(Cause::kVacuumFault, "'" + tr.name + "' not sent: the vacuum is " + vacuum_.describe() +
                                           (opts.holding ? " for a carry" : " and no bag is carried"));
 }
 
@@ -174,7 +174,7 @@ Status PickSequencer::exec(Backend& b, const Trajectory& tr, ExecOptions opts, b
   constexpr double kStartTolerance = 0.01;  // rad; the backends arrive within 0.002
   const double off = tr.empty() ? 0.0 : (q - tr.q.front()).cwiseAbs().maxCoeff();
   if (off > kStartTolerance)
-    return Status::Fail("state_mismatch", "arm at " + formatJoints(q) + " is " + std::to_string(off) +
+    return Status::Fail(Cause::kStateMismatch, "arm at " + formatJoints(q) + " is " + std::to_string(off) +
                                               " rad from the start of '" + tr.name + "'");
   opts.timeout = tr.duration() * cfg_.pick.motion_timeout_factor + 1.0;
   opts.max_state_age = cfg_.pick.max_state_age;
@@ -189,9 +189,9 @@ Status PickSequencer::exec(Backend& b, const Trajectory& tr, ExecOptions opts, b
 // stopped would drop it, so the vacuum stays on.
 // A failed off (vacuum_fault) is added to the detail; the carry's cause stays the cause.
 void PickSequencer::stopCarrying(Backend& b, Status& s) {
-  if (s.cause == "seal_lost") {
+  if (s.cause == Cause::kSealLost) {
     const Status off = vacuum_.off(b);
-    if (!off.ok) s.detail += "; " + off.cause + ": " + off.detail;
+    if (!off.ok) s.detail += "; " + causeName(off.cause) + ": " + off.detail;
     return;
   }
   vacuum_.hold();
@@ -202,8 +202,8 @@ void PickSequencer::stopCarrying(Backend& b, Status& s) {
 // is switched off first (the bag it was meant for lies on the table or in the bin).
 Status PickSequencer::vacuumReady(Backend& b) {
   if (vacuum_.held())
-    return Status::Fail("vacuum_held", "the vacuum still holds the bag of a carry that failed; put the bag "
-                                       "down, then release the vacuum (release_vacuum)");
+    return Status::Fail(Cause::kVacuumHeld, "the vacuum still holds the bag of a carry that failed; put the bag "
+                                           "down, then release the vacuum (release_vacuum)");
   if (vacuum_.state() == VacuumState::Off) return Status::Ok();
   return vacuum_.off(b);
 }
@@ -217,7 +217,7 @@ int PickSequencer::contactsAllowed(int requested) const {
 PickOutcome PickSequencer::run(const std::vector<Pose>& grasps, Backend& b, int max_seal_attempts) {
   if (grasps.empty()) {
     PickOutcome out;
-    out.cause = "invalid_input";
+    out.cause = Cause::kInvalidInput;
     out.detail = "no grasp pose given";
     out.failed_step = "input";
     return out;

@@ -20,7 +20,7 @@ void SimBackend::advance(double dt) {
 }
 
 Status SimBackend::execute(const Trajectory& traj, const ExecOptions& opts) {
-  if (traj.empty()) return Status::Fail("backend_error", "empty trajectory");
+  if (traj.empty()) return Status::Fail(Cause::kBackendError, "empty trajectory");
   for (size_t i = 1; i < traj.t.size(); ++i) {
     q_ = traj.q[i];
     qd_ = traj.qd[i];
@@ -29,7 +29,7 @@ Status SimBackend::execute(const Trajectory& traj, const ExecOptions& opts) {
       // Stop: the sim arm halts at the current sample (UR protective stop, stopj).
       qd_.setZero();
       if (on_state_) on_state_(SimState{t_, q_, qd_, pressure_, vacuum_on_});
-      return Status::Fail("seal_lost", "vacuum pressure " + std::to_string(pressure_) +
+      return Status::Fail(Cause::kSealLost, "vacuum pressure " + std::to_string(pressure_) +
                                            " Pa fell below " + std::to_string(opts.min_pressure) +
                                            " Pa during '" + traj.name + "' at t = " +
                                            std::to_string(traj.t[i]) + " s; arm stopped");
@@ -49,8 +49,8 @@ Status SimBackend::setVacuum(bool on) {
     answer_ = oracle_ ? oracle_(ctx) : OracleAnswer();
     if (!answer_.ok) {
       have_answer_ = false;
-      if (answer_.timed_out) return Status::Fail("oracle_timeout", "seal oracle: " + answer_.error);
-      return Status::Fail("backend_error", "seal oracle unavailable: " + answer_.error);
+      if (answer_.timed_out) return Status::Fail(Cause::kOracleTimeout, "seal oracle: " + answer_.error);
+      return Status::Fail(Cause::kBackendError, "seal oracle unavailable: " + answer_.error);
     }
     have_answer_ = true;
     lift_start_ = -1.0;
@@ -80,7 +80,7 @@ void SimBackend::wait(double seconds) {
 std::string SimBackend::diagnosis() {
   if (!answer_.ok) return "";
   return "oracle: sealed=" + std::string(answer_.sealed ? "true" : "false") +
-         " success=" + (answer_.success ? "true" : "false") + " cause=" + answer_.cause +
+         " success=" + (answer_.success ? "true" : "false") + " cause=" + causeName(answer_.cause) +
          " seal_lost_after=" + std::to_string(answer_.seal_lost_after) +
          (answer_.detail.empty() ? "" : " (" + answer_.detail + ")");
 }

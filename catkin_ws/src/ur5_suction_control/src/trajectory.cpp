@@ -152,11 +152,11 @@ Status planLine(IkSolver& ik, const JointVector& q_start, const Pose& goal, doub
     const Pose P = makePose(p0 + u * (p1 - p0), r0.slerp(u, r1));
     const IkResult r = ik.solve(P, prev);
     if (!r.ok)
-      return Status::Fail("unreachable", "line sample " + std::to_string(k) + "/" +
+      return Status::Fail(Cause::kUnreachable, "line sample " + std::to_string(k) + "/" +
                                              std::to_string(n) + ": " + r.detail);
     const double jump = (r.q - prev).cwiseAbs().maxCoeff();
     if (jump > max_joint_step)
-      return Status::Fail("discontinuity",
+      return Status::Fail(Cause::kDiscontinuity,
                           "joint jump of " + std::to_string(jump) + " rad between line samples " +
                               std::to_string(k - 1) + " and " + std::to_string(k) +
                               " (limit " + std::to_string(max_joint_step) + ")");

@@ -104,15 +104,15 @@ Status motionPermitted(const RtState& s) {
   using M = UrSafetyMode;
   const M safety = static_cast<M>(s.safety_mode);
   const std::string mode = "safety mode " + safetyModeName(s.safety_mode);
-  if (safety == M::kProtectiveStop) return Status::Fail("protective_stop", mode);
+  if (safety == M::kProtectiveStop) return Status::Fail(Cause::kProtectiveStop, mode);
   if (safety == M::kSystemEmergencyStop || safety == M::kRobotEmergencyStop)
-    return Status::Fail("emergency_stop", mode);
+    return Status::Fail(Cause::kEmergencyStop, mode);
   if (safety == M::kSafeguardStop || safety == M::kAutomaticModeSafeguardStop ||
       safety == M::kSystemThreePositionEnablingStop)
-    return Status::Fail("safeguard_stop", mode);
-  if (safety != M::kNormal) return Status::Fail("safety_not_normal", mode + " (moves only in NORMAL)");
+    return Status::Fail(Cause::kSafeguardStop, mode);
+  if (safety != M::kNormal) return Status::Fail(Cause::kSafetyNotNormal, mode + " (moves only in NORMAL)");
   if (s.robot_mode != static_cast<int>(UrRobotMode::kRunning))
-    return Status::Fail("robot_not_running", "robot mode " + robotModeName(s.robot_mode) + " (moves only in RUNNING)");
+    return Status::Fail(Cause::kRobotNotRunning, "robot mode " + robotModeName(s.robot_mode) + " (moves only in RUNNING)");
   return Status::Ok();
 }
 

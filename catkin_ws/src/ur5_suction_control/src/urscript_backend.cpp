@@ -235,7 +235,7 @@ Status UrScriptBackend::sendScript(const std::string& body) {
     script_fd_ = -1;
     ++reconnects_;
   }
-  return Status::Fail("backend_error", "cannot send URScript to " + cfg_.host + ":" +
+  return Status::Fail(Cause::kBackendError, "cannot send URScript to " + cfg_.host + ":" +
                                            std::to_string(cfg_.script_port));
 }
 
@@ -265,9 +265,9 @@ Status UrScriptBackend::stopArm(bool holding) {
 Status UrScriptBackend::startGate(const std::string& name, double max_age) const {
   RtState raw;
   const StateSample st = sample(&raw);
-  if (!st.plausible) return Status::Fail("implausible_state", "'" + name + "' not sent: " + st.why);
+  if (!st.plausible) return Status::Fail(Cause::kImplausibleState, "'" + name + "' not sent: " + st.why);
   if (!(st.age <= max_age))
-    return Status::Fail("stale_state", "'" + name + "' not sent: robot state " + std::to_string(st.age) +
+    return Status::Fail(Cause::kStaleState, "'" + name + "' not sent: robot state " + std::to_string(st.age) +
                                            " s old (limit " + std::to_string(max_age) + " s)");
   const Status mode = motionPermitted(raw);
   if (!mode.ok) return Status::Fail(mode.cause, "'" + name + "' not sent: " + mode.detail);
@@ -275,7 +275,7 @@ Status UrScriptBackend::startGate(const std::string& name, double max_age) const
 }
 
 Status UrScriptBackend::execute(const Trajectory& traj, const ExecOptions& opts) {
-  if (traj.empty()) return Status::Fail("backend_error", "empty trajectory");
+  if (traj.empty()) return Status::Fail(Cause::kBackendError, "empty trajectory");
   const double max_age = opts.max_state_age > 0 ? opts.max_state_age : cfg_.max_state_age;
   Status s = startGate(traj.name, max_age);
   if (!s.ok) return s;
@@ -318,7 +318,7 @@ Status UrScriptBackend::watchMotion(const Trajectory& traj, const ExecOptions& o
     const StateSample st = sample(&raw);
     if (!st.plausible || !(st.age <= max_age)) {
       const Status stop = stopArm(opts.holding);
-      return Status::Fail("state_lost", "robot state lost during '" + traj.name + "' (" +
+      return Status::Fail(Cause::kStateLost, "robot state lost during '" + traj.name + "' (" +
                                             (st.plausible ? std::to_string(st.age) + " s old" : st.why) +
                                             "); " + (stop.ok ? "stopj sent" : "stopj could not be sent") +
                                             held + ", last state " + formatJoints(st.q));
@@ -328,7 +328,7 @@ Status UrScriptBackend::watchMotion(const Trajectory& traj, const ExecOptions& o
     const bool switch_closed = (raw.digital_inputs >> cfg_.vacuum_sensor_input) & 1u;
     if (opts.monitor_vacuum && (switch_closed ? cfg_.vacuum_switch_pressure : 0.0) < opts.min_pressure) {
       stopArm(opts.holding);
-      return Status::Fail("seal_lost", "vacuum switch opened during '" + traj.name +
+      return Status::Fail(Cause::kSealLost, "vacuum switch opened during '" + traj.name +
                                            "'; arm stopped (stopj) at " + formatJoints(st.q));
     }
     if ((st.q - goal).cwiseAbs().maxCoeff() < cfg_.joint_tolerance &&
@@ -337,12 +337,12 @@ Status UrScriptBackend::watchMotion(const Trajectory& traj, const ExecOptions& o
     clock.advance(el, raw.speed_scaling, cfg_.min_speed_scaling);
     if (clock.stalled > cfg_.scaling_stall_timeout) {
       stopArm(opts.holding);
-      return Status::Fail("speed_scaling_stalled", "speed scaling under 1 % for " + std::to_string(clock.stalled) +
+      return Status::Fail(Cause::kSpeedScalingStalled, "speed scaling under 1 % for " + std::to_string(clock.stalled) +
                                                        " s during '" + traj.name + "'; stopj sent" + held);
     }
     if (clock.progress > timeout) {
       stopArm(opts.holding);
-      return Status::Fail("timeout", "'" + traj.name + "' did not reach its goal within " + std::to_string(timeout) +
+      return Status::Fail(Cause::kTimeout, "'" + traj.name + "' did not reach its goal within " + std::to_string(timeout) +
                                          " s of scaled time (" + std::to_string(el) + " s wall, speed scaling " +
                                          std::to_string(raw.speed_scaling) + ")" + held);
     }

@@ -25,7 +25,7 @@ Status VacuumSwitch::on(Backend& b) {
   if (s.ok) return s;
   const Status off_again = send(b, false);
   s.detail += off_again.ok ? "; vacuum switched off again"
-                           : "; switching the vacuum off again failed (" + off_again.cause + ": " +
+                           : "; switching the vacuum off again failed (" + causeName(off_again.cause) + ": " +
                                  off_again.detail + "): its state is unknown";
   return s;
 }
@@ -34,8 +34,8 @@ Status VacuumSwitch::off(Backend& b) {
   held_ = false;  // off is meant: whatever the answer, no bag is held for any more
   const Status s = send(b, false);
   if (s.ok) return s;
-  return Status::Fail("vacuum_fault", "the backend refused to switch the vacuum off (" + s.cause + ": " +
-                                          s.detail + "); its state is unknown, no motion without a bag");
+  return Status::Fail(Cause::kVacuumFault, "the backend refused to switch the vacuum off (" + causeName(s.cause) +
+                                               ": " + s.detail + "); its state is unknown, no motion without a bag");
 }
 
 std::string VacuumSwitch::describe() const {

@@ -1,60 +1,88 @@
-// The cause table generated from bag_msgs/msg/PickCause.msg: every cause the controller
-// can report has a code there, and names and codes map one to one.
+// The causes the controller carries (Cause, generated at build time) against
+// bag_msgs/msg/PickCause.msg as it reads now: every constant of the file is one Cause
+// with the same code, its name is the constant in lower case, and names and codes map
+// back to the same Cause; nothing else is a cause.
 #include <gtest/gtest.h>
-#include <dirent.h>
+#include <algorithm>
+#include <cctype>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
 #include "ur5_suction_control/causes.h"
+#include "ur5_suction_control/types.h"
 
 using namespace ur5sc;
 
 namespace {
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-std::vector<std::string> sources(const std::string& dir) {
-  std::vector<std::string> out;
-  if (DIR* d = opendir(dir.c_str())) {
-    while (dirent* e = readdir(d)) {
-      const std::string n = e->d_name;
-      if (n.size() > 4 && n.substr(n.size() - 4) == ".cpp") out.push_back(dir + "/" + n);
-    }
-    closedir(d);
+// name (lower case, "" for NONE) -> code, every `uint8 NAME = n` line of the file.
+std::map<std::string, int> constantsOfTheMessage() {
+  std::ifstream in(UR5SC_CAUSE_MSG);
+  EXPECT_TRUE(in.good()) << "cannot read " << UR5SC_CAUSE_MSG;
+  const std::regex constant(R"(^\s*uint8\s+([A-Z_]+)\s*=\s*([0-9]+))");
+  std::map<std::string, int> out;
+  std::smatch m;
+  for (std::string line; std::getline(in, line);) {
+    if (!std::regex_search(line, m, constant)) continue;
+    std::string name = m[1];
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+    out[name == "none" ? "" : name] = std::stoi(m[2]);
   }
   return out;
 }
 }  // namespace
 
-TEST(Causes, EveryCauseTheControllerReportsHasACode) {
-  // Status::Fail("name", ...) and `cause = "name"` in the core and the node.
-  const std::regex re(R"((?:Fail\(|cause = )\"([a-z_]+)\")");
-  std::set<std::string> used;
-  for (const std::string dir : {"/src", "/src/ros"})
-    for (const auto& f : sources(UR5SC_SOURCE_DIR + std::string(dir))) {
-      const std::string text = slurp(f);
-      for (std::sregex_iterator it(text.begin(), text.end(), re), end; it != end; ++it) used.insert((*it)[1]);
-    }
-  ASSERT_GE(used.size(), 17u);  // the controller's causes, as its README lists them
-  for (const auto& n : used) EXPECT_NE(causeCode(n), kCauseUnknown) << n << " is not in bag_msgs/PickCause";
+TEST(Causes, EveryConstantOfTheMessageIsACauseWithItsCode) {
+  const auto constants = constantsOfTheMessage();
+  ASSERT_GE(constants.size(), 40u);
+  for (const auto& [name, code] : constants) {
+    const Cause c = causeFromName(name);
+    EXPECT_EQ(static_cast<int>(causeCode(c)), code) << "'" << name << "'";
+    EXPECT_EQ(causeName(c), name);
+    EXPECT_EQ(causeFromCode(static_cast<std::uint8_t>(code)), c) << code;
+  }
 }
 
-TEST(Causes, NamesAndCodesMapOneToOne) {
-  const auto names = causeNames();
-  ASSERT_GE(names.size(), 27u);
+TEST(Causes, EveryCauseIsAConstantOfTheMessage) {
+  const auto constants = constantsOfTheMessage();
+  const auto all = allCauses();
+  EXPECT_EQ(all.size(), constants.size());
   std::set<int> codes;
-  for (const auto& n : names) {
-    codes.insert(causeCode(n));
-    EXPECT_EQ(causeName(causeCode(n)), n);
+  for (const Cause c : all) {
+    const auto it = constants.find(causeName(c));
+    ASSERT_NE(it, constants.end()) << causeName(c) << " is not in PickCause.msg";
+    EXPECT_EQ(it->second, static_cast<int>(causeCode(c))) << causeName(c);
+    codes.insert(causeCode(c));
   }
-  EXPECT_EQ(codes.size(), names.size());
-  EXPECT_EQ(causeCode(""), kCauseNone);
-  EXPECT_EQ(causeCode("no_seal"), 10);
-  EXPECT_EQ(causeCode("edge"), 30);
-  EXPECT_EQ(causeCode("not_a_cause"), kCauseUnknown);
-  EXPECT_EQ(causeName(200), "unknown");
+  EXPECT_EQ(codes.size(), all.size());  // no two causes share a code
+}
+
+TEST(Causes, TheEnumeratorsAreTheConstants) {
+  // Spot checks that the generated enumerators carry the file's codes and names.
+  EXPECT_EQ(causeCode(Cause::kNone), 0);
+  EXPECT_EQ(causeName(Cause::kNone), "");
+  EXPECT_EQ(causeCode(Cause::kNoSeal), 10);
+  EXPECT_EQ(causeName(Cause::kNoSeal), "no_seal");
+  EXPECT_EQ(causeName(Cause::kApproachNotDownward), "approach_not_downward");
+  EXPECT_EQ(causeCode(Cause::kProtectiveStop), 40);
+  EXPECT_EQ(causeCode(Cause::kUnknown), 255);
+}
+
+TEST(Causes, WhatIsNotListedIsUnknown) {
+  EXPECT_EQ(causeFromName("not_a_cause"), Cause::kUnknown);
+  EXPECT_EQ(causeFromName("NO_SEAL"), Cause::kUnknown);  // names are lower case
+  EXPECT_EQ(causeFromCode(200), Cause::kUnknown);
+  EXPECT_EQ(causeName(static_cast<Cause>(200)), "unknown");
+}
+
+TEST(Causes, AStatusCarriesItsCauseAndNamesItOnce) {
+  const Status s = Status::Fail(Cause::kSealLost, "lost");
+  EXPECT_FALSE(s.ok);
+  EXPECT_EQ(s.cause, Cause::kSealLost);
+  EXPECT_EQ(causeName(s.cause), "seal_lost");
+  EXPECT_EQ(Status::Ok().cause, Cause::kNone);
+  std::ostringstream os;
+  os << s.cause << " " << Status::Ok().cause;
+  EXPECT_EQ(os.str(), "seal_lost none");  // how gtest prints a cause
 }

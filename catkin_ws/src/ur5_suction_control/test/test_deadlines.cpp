@@ -103,7 +103,7 @@ TEST(OracleDeadline, OracleThatNeverAnswersEndsThePickWithTheVacuumOff) {
   const auto t0 = std::chrono::steady_clock::now();
   PickOutcome o = r.pick();
   EXPECT_LT(since(t0), deadline + 2.0);  // the sim arm runs in simulated time
-  EXPECT_EQ(o.cause, "oracle_timeout") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kOracleTimeout) << o.detail;
   EXPECT_EQ(o.failed_step, "vacuum_on");
   EXPECT_FALSE(r.published.back());
   EXPECT_FALSE(r.sim.vacuumOn());

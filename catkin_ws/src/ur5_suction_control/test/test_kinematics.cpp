@@ -134,10 +134,10 @@ TEST(Ik, UnreachableIsRefusedWithCause) {
   IkSolver ik(m, config().ik);
   const IkResult res = ik.solve(down(1.2, 0.0, 0.2), JointVector::Zero());
   EXPECT_FALSE(res.ok);
-  EXPECT_EQ(res.cause, "unreachable");
+  EXPECT_EQ(res.cause, Cause::kUnreachable);
   Pose bad = down(0.4, 0, 0.2);
   bad.translation().x() = std::nan("");
-  EXPECT_EQ(ik.solve(bad, JointVector::Zero()).cause, "invalid_input");
+  EXPECT_EQ(ik.solve(bad, JointVector::Zero()).cause, Cause::kInvalidInput);
 }
 
 TEST(Singularity, EachKindIsDetectedWithItsName) {
@@ -149,12 +149,12 @@ TEST(Singularity, EachKindIsDetectedWithItsName) {
   JointVector w = q;
   w[4] = 0.01;  // wrist: q5 ~ 0
   Status s = checkSingularity(*m, w, sc);
-  EXPECT_EQ(s.cause, "singular");
+  EXPECT_EQ(s.cause, Cause::kSingular);
   EXPECT_NE(s.detail.find("wrist"), std::string::npos) << s.detail;
   JointVector e = q;
   e[2] = 0.02;  // elbow stretched
   s = checkSingularity(*m, e, sc);
-  EXPECT_EQ(s.cause, "singular");
+  EXPECT_EQ(s.cause, Cause::kSingular);
   EXPECT_NE(s.detail.find("elbow"), std::string::npos) << s.detail;
   // Shoulder: put the wrist point on the joint-1 axis (find q2 by bisection on radius).
   JointVector sh = q;
@@ -167,7 +167,7 @@ TEST(Singularity, EachKindIsDetectedWithItsName) {
   sh[1] = bq;
   ASSERT_LT(best, 0.01);
   s = checkSingularity(*m, sh, sc);
-  EXPECT_EQ(s.cause, "singular");
+  EXPECT_EQ(s.cause, Cause::kSingular);
   EXPECT_NE(s.detail.find("shoulder"), std::string::npos) << s.detail;
   // Manipulability threshold alone.
   SingularityConfig only_m;

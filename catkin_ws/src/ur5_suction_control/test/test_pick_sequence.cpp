@@ -49,7 +49,7 @@ TEST(Pick, SuccessPathEndsHomeWithCupAtTheGraspPoint) {
   const Pose g = down(0.5, 0.05, 0.05);
   const PickOutcome o = r.pick(g);
   ASSERT_TRUE(o.success) << o.cause << ": " << o.detail;
-  EXPECT_EQ(o.cause, "");
+  EXPECT_EQ(o.cause, Cause::kNone);
   EXPECT_EQ(o.attempts, 1);
   EXPECT_EQ(r.oracle_calls, 1);
   EXPECT_LT((r.last_ctx.cup_center - Eigen::Vector3d(0.5, 0.05, 0.05)).norm(), 1e-9);
@@ -84,15 +84,15 @@ TEST(Pick, NoSealRetreatsAndReportsNoSeal) {
   r.answer.sealed = false;
   r.answer.success = false;
   r.answer.vacuum_pressure = 0.0;
-  r.answer.cause = "edge";
+  r.answer.cause = Cause::kEdge;
   const PickOutcome o = r.pick(down(0.5, 0.0, 0.05));
   EXPECT_FALSE(o.success);
-  EXPECT_EQ(o.cause, "no_seal");
+  EXPECT_EQ(o.cause, Cause::kNoSeal);
   EXPECT_EQ(o.failed_step, "seal");
   EXPECT_NE(o.detail.find("cause=edge"), std::string::npos) << o.detail;  // oracle's reason kept
-  EXPECT_EQ(o.oracle_cause, "edge");  // and as a field of its own
+  EXPECT_EQ(o.oracle_cause, Cause::kEdge);  // and as a field of its own
   ASSERT_EQ(o.records.size(), 1u);
-  EXPECT_EQ(o.records[0].oracle_cause, "edge");
+  EXPECT_EQ(o.records[0].oracle_cause, Cause::kEdge);
   EXPECT_FALSE(r.sim.vacuumOn());
   const Eigen::Vector3d tcp = r.m->fk(r.sim.jointPositions()).translation();
   EXPECT_LT((tcp - Eigen::Vector3d(0.5, 0.0, 0.15)).norm(), 1e-6);  // back at pre-grasp
@@ -102,20 +102,20 @@ TEST(Pick, WeakSealIsATimeout) {
   Rig r;
   r.answer.vacuum_pressure = 20000.0;  // between no_seal (5 kPa) and the threshold (30 kPa)
   const PickOutcome o = r.pick(down(0.5, 0.0, 0.05));
-  EXPECT_EQ(o.cause, "timeout");
+  EXPECT_EQ(o.cause, Cause::kTimeout);
   EXPECT_EQ(o.failed_step, "seal");
-  EXPECT_EQ(o.oracle_cause, "");  // the oracle named no cause
+  EXPECT_EQ(o.oracle_cause, Cause::kNone);  // the oracle named no cause
 }
 
 TEST(Pick, SealLostInTransportStopsTheArm) {
   Rig r;
   r.answer.success = false;
-  r.answer.cause = "melting";
+  r.answer.cause = Cause::kMelting;
   r.answer.seal_lost_after = 0.6;
   const PickOutcome o = r.pick(down(0.5, 0.0, 0.05));
   EXPECT_FALSE(o.success);
-  EXPECT_EQ(o.cause, "seal_lost");
-  EXPECT_EQ(o.oracle_cause, "melting");
+  EXPECT_EQ(o.cause, Cause::kSealLost);
+  EXPECT_EQ(o.oracle_cause, Cause::kMelting);
   EXPECT_TRUE(o.failed_step == "lift" || o.failed_step == "place") << o.failed_step;
   // Stopped: neither at the place pose nor home, and above the grasp.
   const Eigen::Vector3d tcp = r.m->fk(r.sim.jointPositions()).translation();
@@ -126,16 +126,16 @@ TEST(Pick, SealLostInTransportStopsTheArm) {
 }
 
 TEST(Pick, RefusalsWithoutMotion) {
-  struct Case { Pose g; std::string cause; };
+  struct Case { Pose g; Cause cause; };
   Pose nan = down(0.5, 0, 0.05);
   nan.translation().y() = std::nan("");
   const std::vector<Case> cases = {
-      {down(0.88, 0.0, 0.05), "unreachable"},
-      {down(0.5, 0.0, -0.02), "below_table"},
-      {down(0.5, 0.95, 0.30), "outside_workspace"},
-      {down(0.0, 0.1095, 0.30), "singular"},   // wrist point on the joint-1 axis (shoulder)
-      {down(0.50, 0.40, 0.30), "collision"},  // cup body against the camera post
-      {nan, "invalid_input"},
+      {down(0.88, 0.0, 0.05), Cause::kUnreachable},
+      {down(0.5, 0.0, -0.02), Cause::kBelowTable},
+      {down(0.5, 0.95, 0.30), Cause::kOutsideWorkspace},
+      {down(0.0, 0.1095, 0.30), Cause::kSingular},   // wrist point on the joint-1 axis (shoulder)
+      {down(0.50, 0.40, 0.30), Cause::kCollision},  // cup body against the camera post
+      {nan, Cause::kInvalidInput},
   };
   for (const auto& c : cases) {
     Rig r;
@@ -163,7 +163,7 @@ TEST(Pick, OracleUnavailableIsABackendError) {
   r.answer.ok = false;
   r.answer.error = "no service";
   const PickOutcome o = r.pick(down(0.5, 0.0, 0.05));
-  EXPECT_EQ(o.cause, "backend_error");
+  EXPECT_EQ(o.cause, Cause::kBackendError);
   EXPECT_EQ(o.failed_step, "vacuum_on");
 }
 
@@ -185,7 +185,7 @@ OracleAnswer edgeRule(const VacuumContext& c) {
   OracleAnswer a;
   a.ok = true;
   if (c.cup_center.y() > 0.2) {
-    a.cause = "edge";
+    a.cause = Cause::kEdge;
     a.detail = "fake: rim off the bag";
   } else {
     a.sealed = a.success = true;
@@ -206,13 +206,13 @@ TEST(SealRetry, FirstSealFailsSecondCandidateSucceeds) {
   EXPECT_EQ(r.oracle_calls, 2);
   ASSERT_EQ(o.records.size(), 2u);
   EXPECT_EQ(o.records[0].grasp_index, 0);
-  EXPECT_EQ(o.records[0].cause, "no_seal");
+  EXPECT_EQ(o.records[0].cause, Cause::kNoSeal);
   EXPECT_EQ(o.records[0].step, "seal");
   EXPECT_TRUE(o.records[0].contact);
   EXPECT_LT(o.records[0].vacuum_pressure, 5000.0);
   EXPECT_NE(o.records[0].detail.find("cause=edge"), std::string::npos) << o.records[0].detail;
   EXPECT_EQ(o.records[1].grasp_index, 1);
-  EXPECT_EQ(o.records[1].cause, "");
+  EXPECT_EQ(o.records[1].cause, Cause::kNone);
   EXPECT_GT(o.records[1].vacuum_pressure, 30000.0);
   EXPECT_LE(o.records[0].end_time, o.records[1].start_time + 1e-9);
   EXPECT_NEAR(o.records[1].end_time, o.cycle_time, 1e-9);
@@ -227,7 +227,7 @@ TEST(SealRetry, AttemptLimitAndDefaultNoRetry) {
   // Config default (1): the old behaviour, the first no_seal ends the pick.
   PickOutcome o = r.seq.run({down(0.5, 0.25, 0.05), down(0.5, 0.05, 0.05)}, r.sim);
   EXPECT_FALSE(o.success);
-  EXPECT_EQ(o.cause, "no_seal");
+  EXPECT_EQ(o.cause, Cause::kNoSeal);
   EXPECT_EQ(o.seal_attempts, 1);
   EXPECT_EQ(r.oracle_calls, 1);
   // Two allowed, both on the edge: two contacts, then no_seal with both recorded.
@@ -235,7 +235,7 @@ TEST(SealRetry, AttemptLimitAndDefaultNoRetry) {
   r2.rule = edgeRule;
   o = r2.seq.run({down(0.5, 0.25, 0.05), down(0.5, 0.22, 0.05), down(0.5, 0.05, 0.05)}, r2.sim, 2);
   EXPECT_FALSE(o.success);
-  EXPECT_EQ(o.cause, "no_seal");
+  EXPECT_EQ(o.cause, Cause::kNoSeal);
   EXPECT_EQ(o.seal_attempts, 2);
   EXPECT_EQ(r2.oracle_calls, 2);
   ASSERT_EQ(o.records.size(), 2u);
@@ -247,7 +247,7 @@ TEST(SealRetry, AttemptLimitAndDefaultNoRetry) {
   ASSERT_TRUE(o.success) << o.detail;
   EXPECT_EQ(o.grasp_index, 2);
   ASSERT_EQ(o.records.size(), 3u);
-  EXPECT_EQ(o.records[1].cause, "unreachable");
+  EXPECT_EQ(o.records[1].cause, Cause::kUnreachable);
   EXPECT_FALSE(o.records[1].contact);
 }
 
@@ -272,7 +272,7 @@ TEST(ApproachCone, CupPointingUpOrSidewaysIsRefusedBeforeAnyMotion) {
     int trajectories = 0;
     r.seq.on_trajectory = [&](const Trajectory&) { ++trajectories; };
     const PickOutcome o = r.pick(g);
-    EXPECT_EQ(o.cause, "approach_not_downward") << o.detail;
+    EXPECT_EQ(o.cause, Cause::kApproachNotDownward) << o.detail;
     EXPECT_EQ(o.failed_step, "grasp");
     EXPECT_FALSE(o.moved);
     EXPECT_EQ(trajectories, 0);
@@ -284,14 +284,14 @@ TEST(ApproachCone, CupPointingUpOrSidewaysIsRefusedBeforeAnyMotion) {
 TEST(ApproachCone, LimitIsConfigurableAndValidated) {
   EXPECT_TRUE(checkApproachDirection(tilted(0, 0, 0, 44.0).linear().col(2), M_PI / 4).ok);
   EXPECT_EQ(checkApproachDirection(tilted(0, 0, 0, 46.0).linear().col(2), M_PI / 4).cause,
-            "approach_not_downward");
+            Cause::kApproachNotDownward);
   Rig r;
   r.cfg.pick.max_approach_tilt = 10.0 * M_PI / 180;
   PickSequencer strict(r.m, r.cfg);
   const Pose g = tilted(0.55, -0.1, 0.08, 20.0);  // the 20 deg bag the default picks
   EXPECT_TRUE(r.seq.run({g}, r.sim).success);
   Rig r2;
-  EXPECT_EQ(strict.run({g}, r2.sim).cause, "approach_not_downward");
+  EXPECT_EQ(strict.run({g}, r2.sim).cause, Cause::kApproachNotDownward);
   for (double deg : {0.0, -5.0, 91.0, std::nan("")}) {
     ControllerConfig c = config();
     c.pick.max_approach_tilt = deg * M_PI / 180;
@@ -315,7 +315,8 @@ class ScriptedSim : public SimBackend {
   bool plausible = true;
   JointVector offset = JointVector::Zero();
   std::function<void(const std::string&)> after_move;  // may change the fields above
-  std::string fail_move, fail_cause;                   // this motion fails with this cause
+  std::string fail_move;
+  Cause fail_cause = Cause::kNone;  // this motion fails with this cause
   std::vector<std::string> executed;
   StateSample jointState() override {
     StateSample s;
@@ -353,17 +354,17 @@ struct GateRig {
 }  // namespace
 
 TEST(StateGate, StaleOrImplausibleStateIsNotPlannedFrom) {
-  struct Case { double age; bool plausible; JointVector offset; std::string cause; };
+  struct Case { double age; bool plausible; JointVector offset; Cause cause; };
   JointVector elbow_out = JointVector::Zero();
   elbow_out[2] = 4.0;  // the elbow's limit is pi
   JointVector nan = JointVector::Zero();
   nan[4] = std::nan("");
   const std::vector<Case> cases = {
-      {0.3, true, JointVector::Zero(), "stale_state"},   // bound 0.25 s
-      {std::numeric_limits<double>::infinity(), true, JointVector::Zero(), "stale_state"},  // never had any
-      {0.0, false, JointVector::Zero(), "implausible_state"},
-      {0.0, true, elbow_out, "implausible_state"},
-      {0.0, true, nan, "implausible_state"},
+      {0.3, true, JointVector::Zero(), Cause::kStaleState},   // bound 0.25 s
+      {std::numeric_limits<double>::infinity(), true, JointVector::Zero(), Cause::kStaleState},  // never had any
+      {0.0, false, JointVector::Zero(), Cause::kImplausibleState},
+      {0.0, true, elbow_out, Cause::kImplausibleState},
+      {0.0, true, nan, Cause::kImplausibleState},
   };
   for (const auto& c : cases) {
     GateRig r;
@@ -389,7 +390,7 @@ TEST(StateGate, EachMotionChecksTheStateFirst) {
     if (name == "pre_grasp") r.sim.age = 0.5;
   };
   PickOutcome o = r.pick();
-  EXPECT_EQ(o.cause, "stale_state") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kStaleState) << o.detail;
   EXPECT_EQ(o.failed_step, "approach");
   EXPECT_EQ(r.sim.executed, std::vector<std::string>{"pre_grasp"});
   EXPECT_EQ(r.oracle_calls, 0);
@@ -399,13 +400,13 @@ TEST(StateGate, EachMotionChecksTheStateFirst) {
     if (name == "pre_grasp") m.sim.offset[0] = 0.05;
   };
   o = m.pick();
-  EXPECT_EQ(o.cause, "state_mismatch") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kStateMismatch) << o.detail;
   EXPECT_EQ(m.sim.executed, std::vector<std::string>{"pre_grasp"});
 }
 
 TEST(StateGate, StateLostWhileCarryingKeepsTheVacuumOn) {
   for (const std::string move : {"lift", "place"}) {
-    for (const std::string cause : {"state_lost", "timeout", "backend_error"}) {
+    for (const Cause cause : {Cause::kStateLost, Cause::kTimeout, Cause::kBackendError}) {
       GateRig r;
       r.sim.fail_move = move;
       r.sim.fail_cause = cause;
@@ -421,8 +422,8 @@ TEST(StateGate, StateLostWhileCarryingKeepsTheVacuumOn) {
   // A reported seal loss (nothing held) still releases, as before.
   GateRig s;
   s.sim.fail_move = "place";
-  s.sim.fail_cause = "seal_lost";
-  EXPECT_EQ(s.pick().cause, "seal_lost");
+  s.sim.fail_cause = Cause::kSealLost;
+  EXPECT_EQ(s.pick().cause, Cause::kSealLost);
   EXPECT_FALSE(s.sim.vacuumOn());
 }
 
@@ -432,7 +433,7 @@ TEST(StateGate, StaleAtTheSealReleasesOnTheTableWithoutMoving) {
     if (name == "approach") r.sim.age = 0.5;
   };
   const PickOutcome o = r.pick();
-  EXPECT_EQ(o.cause, "stale_state") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kStaleState) << o.detail;
   EXPECT_EQ(o.failed_step, "seal");
   EXPECT_EQ(r.sim.executed, (std::vector<std::string>{"pre_grasp", "approach"}));  // no lift, no retreat
   EXPECT_FALSE(r.sim.vacuumOn());  // the bag lies on the table: nothing is dropped

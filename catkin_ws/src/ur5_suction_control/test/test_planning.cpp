@@ -22,14 +22,14 @@ TEST(Collision, HomeIsFreeTableAndBoxesAreHit) {
   JointVector q = cfg.pick.home_joints;
   q[1] = 0.3;
   Status s = cc.check(q);
-  EXPECT_EQ(s.cause, "collision");
+  EXPECT_EQ(s.cause, Cause::kCollision);
   EXPECT_NE(s.detail.find("table"), std::string::npos) << s.detail;
   // TCP next to the camera post (tool capsule radius 0.03 + margin 0.01 > 0.035 gap).
   IkSolver ik(m, cfg.ik);
   const IkResult r = ik.solve(down(0.50, 0.39, 0.30), cfg.pick.home_joints);
   ASSERT_TRUE(r.ok);
   s = cc.check(r.q);
-  EXPECT_EQ(s.cause, "collision");
+  EXPECT_EQ(s.cause, Cause::kCollision);
   EXPECT_NE(s.detail.find("camera_post"), std::string::npos) << s.detail;
   // A path that is free at both ends but crosses the post in between is refused: pan
   // the arm about joint 1 from 20 deg to 65 deg at the post's radius (post at 42 deg).
@@ -41,7 +41,7 @@ TEST(Collision, HomeIsFreeTableAndBoxesAreHit) {
   EXPECT_TRUE(cc.check(a.q).ok) << cc.check(a.q).detail;
   EXPECT_TRUE(cc.check(qb).ok) << cc.check(qb).detail;
   s = cc.checkPath({a.q, qb});
-  EXPECT_EQ(s.cause, "collision");
+  EXPECT_EQ(s.cause, Cause::kCollision);
   EXPECT_NE(s.detail.find("camera_post"), std::string::npos) << s.detail;
 }
 
@@ -50,9 +50,9 @@ TEST(Safety, EnvelopeRefusesTargetsAndFastTrajectories) {
   const ControllerConfig cfg = config();
   SafetyEnvelope env(m, cfg.safety, cfg.limits.max_velocity);
   EXPECT_TRUE(env.checkTarget(down(0.5, 0.0, 0.05)).ok);
-  EXPECT_EQ(env.checkTarget(down(0.5, 0.0, -0.01)).cause, "below_table");
-  EXPECT_EQ(env.checkTarget(down(0.5, 0.95, 0.3)).cause, "outside_workspace");
-  EXPECT_EQ(env.checkTarget(down(0.5, 0.0, 1.2)).cause, "outside_workspace");
+  EXPECT_EQ(env.checkTarget(down(0.5, 0.0, -0.01)).cause, Cause::kBelowTable);
+  EXPECT_EQ(env.checkTarget(down(0.5, 0.95, 0.3)).cause, Cause::kOutsideWorkspace);
+  EXPECT_EQ(env.checkTarget(down(0.5, 0.0, 1.2)).cause, Cause::kOutsideWorkspace);
   Trajectory t;
   t.name = "hand_made";
   t.t = {0.0, 0.1};
@@ -60,7 +60,7 @@ TEST(Safety, EnvelopeRefusesTargetsAndFastTrajectories) {
   t.q[1][0] += 0.5;  // 5 rad/s on joint 1
   t.qd = t.qdd = {JointVector::Zero(), JointVector::Zero()};
   const Status s = env.checkTrajectory(t);
-  EXPECT_EQ(s.cause, "speed_limit");
+  EXPECT_EQ(s.cause, Cause::kSpeedLimit);
   EXPECT_NE(s.detail.find("joint 1"), std::string::npos) << s.detail;
 }
 
@@ -128,7 +128,7 @@ TEST(CartesianLine, JointJumpIsReportedAsDiscontinuity) {
   std::vector<JointVector> path;
   double len;
   const Status s = planLine(ik, start.q, down(0.5, 0.0, 0.10), 0.004, 1e-4, nullptr, path, len);
-  EXPECT_EQ(s.cause, "discontinuity");
+  EXPECT_EQ(s.cause, Cause::kDiscontinuity);
 }
 
 TEST(CartesianLine, LineThroughWristSingularityIsRefused) {
@@ -143,5 +143,5 @@ TEST(CartesianLine, LineThroughWristSingularityIsRefused) {
   double len;
   const Status s = planLine(ik, qa, m->fk(qb), 0.004, cfg.pick.max_line_joint_step, &cfg.singularity, path, len);
   EXPECT_FALSE(s.ok);
-  EXPECT_TRUE(s.cause == "singular" || s.cause == "discontinuity") << s.cause << ": " << s.detail;
+  EXPECT_TRUE(s.cause == Cause::kSingular || s.cause == Cause::kDiscontinuity) << s.cause << ": " << s.detail;
 }

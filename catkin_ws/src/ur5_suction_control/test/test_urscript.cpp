@@ -65,7 +65,7 @@ TEST(UrScript, MovesIoReconnectAndSealLoss) {
   });
   s = ur.execute(move("transport", g2, g3, false), mon);
   breaker.join();
-  EXPECT_EQ(s.cause, "seal_lost");
+  EXPECT_EQ(s.cause, Cause::kSealLost);
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   EXPECT_GT((ur.jointPositions() - g3).cwiseAbs().maxCoeff(), 0.3);  // stopped short
   const auto cmds = fake.cmds();
@@ -87,7 +87,7 @@ TEST(UrScript, NoStateNoCommand) {
   ExecOptions o;
   o.timeout = 0.3;
   const Status s = ur.execute(move("j", JointVector::Zero(), JointVector::Constant(0.1), false), o);
-  EXPECT_EQ(s.cause, "stale_state") << s.detail;  // refused before anything is sent
+  EXPECT_EQ(s.cause, Cause::kStaleState) << s.detail;  // refused before anything is sent
   close(fd);
 }
 
@@ -109,13 +109,13 @@ TEST(UrScriptFaults, StoppedStateSendsNoMotion) {
   EXPECT_GT(ur.jointState().age, 0.3);
   PickSequencer seq(ur5sc_test::model(), ur5sc_test::config());
   const PickOutcome o = seq.run({graspPose()}, ur);
-  EXPECT_EQ(o.cause, "stale_state") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kStaleState) << o.detail;
   EXPECT_EQ(o.failed_step, "state");
   EXPECT_FALSE(o.moved);
   ExecOptions opt;
   opt.timeout = 2.0;
   opt.max_state_age = 0.25;
-  EXPECT_EQ(ur.execute(move("j", home(), home() + JointVector::Constant(0.1), false), opt).cause, "stale_state");
+  EXPECT_EQ(ur.execute(move("j", home(), home() + JointVector::Constant(0.1), false), opt).cause, Cause::kStaleState);
   EXPECT_TRUE(fake.cmds().empty());  // not one motion or I/O command reached the arm
 }
 
@@ -132,7 +132,7 @@ TEST(UrScriptFaults, AllZeroStateIsRejected) {
   EXPECT_LT((ur.jointPositions() - home()).cwiseAbs().maxCoeff(), 1e-9);  // never shown as q = 0
   PickSequencer seq(ur5sc_test::model(), ur5sc_test::config());
   const PickOutcome o = seq.run({graspPose()}, ur);
-  EXPECT_EQ(o.cause, "implausible_state") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kImplausibleState) << o.detail;
   EXPECT_FALSE(o.moved);
   EXPECT_TRUE(fake.cmds().empty());
   fake.fault = Fault::kNone;  // real state again: accepted at once
@@ -156,7 +156,7 @@ TEST(UrScriptFaults, GarbageReconnectsWithBackOffAndRecovers) {
   EXPECT_FALSE(ur.jointState().plausible);
   PickSequencer seq(ur5sc_test::model(), ur5sc_test::config());
   const PickOutcome o = seq.run({graspPose()}, ur);
-  EXPECT_EQ(o.cause, "implausible_state") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kImplausibleState) << o.detail;
   EXPECT_TRUE(fake.cmds().empty());
   fake.fault = Fault::kNone;
   ASSERT_TRUE(ur.waitForState(2.0));  // the next retry (<= 0.8 s) finds good state
@@ -178,7 +178,7 @@ TEST(UrScriptFaults, StateStopsMidMoveStopsTheArm) {
   opt.max_state_age = 0.25;
   const auto t0 = std::chrono::steady_clock::now();
   const Status s = ur.execute(move("j", home(), home() + JointVector::Constant(1.0), false), opt);
-  EXPECT_EQ(s.cause, "state_lost") << s.detail;
+  EXPECT_EQ(s.cause, Cause::kStateLost) << s.detail;
   const double stop_after = seconds(t0);
   RecordProperty("state_lost_after_ms", static_cast<int>(stop_after * 1000));
   EXPECT_LT(stop_after, 1.0);  // stopped at the age bound, not at the 5 s timeout
@@ -198,7 +198,7 @@ TEST(UrScriptFaults, StateLostMidCarryKeepsTheVacuumOn) {
     fake.fault_at_move = 4;  // pre_grasp movej, approach movel, lift movel, place movej
     PickSequencer seq(ur5sc_test::model(), ur5sc_test::config());
     const PickOutcome o = seq.run({graspPose()}, ur);
-    EXPECT_EQ(o.cause, "state_lost") << o.detail;
+    EXPECT_EQ(o.cause, Cause::kStateLost) << o.detail;
     EXPECT_EQ(o.failed_step, "place");
     EXPECT_NE(o.detail.find("vacuum kept ON"), std::string::npos) << o.detail;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));

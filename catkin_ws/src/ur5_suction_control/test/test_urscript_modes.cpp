@@ -88,10 +88,11 @@ TEST(RtPacketModes, KnownLengthsOnly) {
 }
 
 TEST(RtPacketModes, OnlyRunningAndNormalMayMove) {
-  const std::map<int, std::string> by_safety = {
-      {1, ""}, {2, "safety_not_normal"}, {3, "protective_stop"}, {4, "safety_not_normal"},
-      {5, "safeguard_stop"}, {6, "emergency_stop"}, {7, "emergency_stop"}, {8, "safety_not_normal"},
-      {9, "safety_not_normal"}, {12, "safeguard_stop"}, {13, "safeguard_stop"}, {42, "safety_not_normal"}};
+  const std::map<int, Cause> by_safety = {
+      {1, Cause::kNone},           {2, Cause::kSafetyNotNormal},  {3, Cause::kProtectiveStop},
+      {4, Cause::kSafetyNotNormal}, {5, Cause::kSafeguardStop},   {6, Cause::kEmergencyStop},
+      {7, Cause::kEmergencyStop},  {8, Cause::kSafetyNotNormal},  {9, Cause::kSafetyNotNormal},
+      {12, Cause::kSafeguardStop}, {13, Cause::kSafeguardStop},   {42, Cause::kSafetyNotNormal}};
   RtState s;
   for (const auto& [mode, cause] : by_safety) {
     s.safety_mode = mode;
@@ -100,15 +101,15 @@ TEST(RtPacketModes, OnlyRunningAndNormalMayMove) {
   s.safety_mode = 1;
   for (int mode = -1; mode <= 8; ++mode) {
     s.robot_mode = mode;
-    EXPECT_EQ(motionPermitted(s).cause, mode == 7 ? "" : "robot_not_running") << robotModeName(mode);
+    EXPECT_EQ(motionPermitted(s).cause, mode == 7 ? Cause::kNone : Cause::kRobotNotRunning) << robotModeName(mode);
   }
 }
 
 // Powered off, idle, in a protective stop or in reduced mode: not one command is sent.
 TEST(UrModes, NothingIsSentUnlessRunningAndNormal) {
-  const std::vector<std::tuple<int, int, std::string>> cases = {
-      {3, 1, "robot_not_running"}, {5, 1, "robot_not_running"}, {7, 3, "protective_stop"},
-      {7, 7, "emergency_stop"}, {7, 2, "safety_not_normal"}};
+  const std::vector<std::tuple<int, int, Cause>> cases = {
+      {3, 1, Cause::kRobotNotRunning}, {5, 1, Cause::kRobotNotRunning}, {7, 3, Cause::kProtectiveStop},
+      {7, 7, Cause::kEmergencyStop}, {7, 2, Cause::kSafetyNotNormal}};
   for (const auto& [robot, safety, cause] : cases) {
     FakeUr fake(home());
     fake.robot_mode = robot;
@@ -135,7 +136,7 @@ TEST(UrModes, ProtectiveStopEndsTheMotionAndNothingResumes) {
   ASSERT_TRUE(ur.waitForState(2.0));
   const auto t0 = std::chrono::steady_clock::now();
   const Status s = ur.execute(move("j", home(), home() + JointVector::Constant(1.0), false), withTimeout(5.0));
-  EXPECT_EQ(s.cause, "protective_stop") << s.detail;
+  EXPECT_EQ(s.cause, Cause::kProtectiveStop) << s.detail;
   EXPECT_NE(s.detail.find("not resumed"), std::string::npos) << s.detail;
   EXPECT_LT(seconds(t0), 0.5);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -159,7 +160,7 @@ TEST(UrModes, AResumedProgramIsStoppedAgain) {
   UrScriptBackend ur(configFor(fake));
   ASSERT_TRUE(ur.waitForState(2.0));
   const Status s = ur.execute(move("j", home(), home() + JointVector::Constant(1.0), false), withTimeout(5.0));
-  EXPECT_EQ(s.cause, "safeguard_stop") << s.detail;
+  EXPECT_EQ(s.cause, Cause::kSafeguardStop) << s.detail;
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   EXPECT_EQ(fake.refused, 1);
   const JointVector at_stop = fake.joints();
@@ -182,7 +183,7 @@ TEST(UrModes, EmergencyStopWhileCarryingKeepsTheVacuumOn) {
   ASSERT_TRUE(ur.waitForState(2.0));
   PickSequencer seq(ur5sc_test::model(), ur5sc_test::config());
   const PickOutcome o = seq.run({graspPose()}, ur);
-  EXPECT_EQ(o.cause, "emergency_stop") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kEmergencyStop) << o.detail;
   EXPECT_EQ(o.failed_step, "place");
   EXPECT_NE(o.detail.find("vacuum kept ON"), std::string::npos) << o.detail;
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -215,7 +216,7 @@ TEST(UrModes, SpeedScalingStretchesTheDeadline) {
   // by a 0.2 s deadline: timeout, in scaled time.
   fake.speed_scaling = 0.1;
   const Status late = ur.execute(move("j", fake.joints(), home(), false), withTimeout(0.2));
-  EXPECT_EQ(late.cause, "timeout") << late.detail;
+  EXPECT_EQ(late.cause, Cause::kTimeout) << late.detail;
   EXPECT_NE(late.detail.find("scaled time"), std::string::npos);
 }
 
@@ -230,7 +231,7 @@ TEST(UrModes, ZeroSpeedScalingForTooLongStalls) {
   ASSERT_TRUE(ur.waitForState(2.0));
   const auto t0 = std::chrono::steady_clock::now();
   const Status s = ur.execute(move("j", home(), home() + JointVector::Constant(1.0), false), withTimeout(30.0));
-  EXPECT_EQ(s.cause, "speed_scaling_stalled") << s.detail;
+  EXPECT_EQ(s.cause, Cause::kSpeedScalingStalled) << s.detail;
   EXPECT_GT(seconds(t0), 0.4);
   EXPECT_LT(seconds(t0), 1.0);
   std::this_thread::sleep_for(std::chrono::milliseconds(60));

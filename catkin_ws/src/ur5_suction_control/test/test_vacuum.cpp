@@ -20,7 +20,7 @@ OracleAnswer unavailable(const VacuumContext&) {
 OracleAnswer noSeal(const VacuumContext&) {
   OracleAnswer a;
   a.ok = true;
-  a.cause = "edge";
+  a.cause = Cause::kEdge;
   return a;
 }
 void expectPublishedWhatWasSent(const VacuumRig& r) {
@@ -34,7 +34,7 @@ TEST(VacuumOwner, OracleUnavailableTurnsTheVacuumOffAndBacksOff) {
   VacuumRig r;
   r.oracle = unavailable;
   const PickOutcome o = r.pick();
-  EXPECT_EQ(o.cause, "backend_error");
+  EXPECT_EQ(o.cause, Cause::kBackendError);
   EXPECT_EQ(o.failed_step, "vacuum_on");
   ASSERT_FALSE(r.published.empty());
   EXPECT_FALSE(r.published.back()) << o.detail;  // suction_command ends False
@@ -54,7 +54,7 @@ TEST(VacuumOwner, LinkDropDuringVacuumOnWithOffRefusedStopsAllMotion) {
   VacuumRig r;
   r.sim.fail_on = r.sim.fail_off = true;
   PickOutcome o = r.pick();
-  EXPECT_EQ(o.cause, "backend_error");
+  EXPECT_EQ(o.cause, Cause::kBackendError);
   EXPECT_EQ(o.failed_step, "vacuum_on");
   EXPECT_NE(o.detail.find("state is unknown"), std::string::npos) << o.detail;
   EXPECT_EQ(r.sim.moveNames(), (std::vector<std::string>{"pre_grasp", "approach"}));  // no retreat in doubt
@@ -62,7 +62,7 @@ TEST(VacuumOwner, LinkDropDuringVacuumOnWithOffRefusedStopsAllMotion) {
   // The next pick tries to switch it off first; refused: no motion at all.
   r.sim.fail_on = false;
   o = r.pick();
-  EXPECT_EQ(o.cause, "vacuum_fault") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kVacuumFault) << o.detail;
   EXPECT_EQ(o.failed_step, "vacuum");
   EXPECT_FALSE(o.moved);
   EXPECT_EQ(r.sim.moves.size(), 2u);
@@ -79,7 +79,7 @@ TEST(VacuumOwner, NoSealWithOffRefusedDoesNotRetreat) {
   r.oracle = noSeal;
   r.sim.fail_off = true;
   const PickOutcome o = r.pick();
-  EXPECT_EQ(o.cause, "vacuum_fault") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kVacuumFault) << o.detail;
   EXPECT_EQ(o.failed_step, "seal");
   EXPECT_EQ(r.sim.moveNames(), (std::vector<std::string>{"pre_grasp", "approach"}));
   expectPublishedWhatWasSent(r);
@@ -89,12 +89,12 @@ TEST(VacuumOwner, ReleaseRefusedKeepsTheArmOverTheBin) {
   VacuumRig r;
   r.sim.fail_off_after = "place";
   const PickOutcome o = r.pick();
-  EXPECT_EQ(o.cause, "vacuum_fault") << o.detail;
+  EXPECT_EQ(o.cause, Cause::kVacuumFault) << o.detail;
   EXPECT_EQ(o.failed_step, "release");
   EXPECT_EQ(r.sim.moveNames(), (std::vector<std::string>{"pre_grasp", "approach", "lift", "place"}));
   // The next pick does not move while the vacuum is in doubt.
   const PickOutcome next = r.pick();
-  EXPECT_EQ(next.cause, "vacuum_fault");
+  EXPECT_EQ(next.cause, Cause::kVacuumFault);
   EXPECT_EQ(r.sim.moves.size(), 4u);
   expectPublishedWhatWasSent(r);
 }
@@ -103,8 +103,8 @@ TEST(VacuumOwner, EveryPathPublishesWhatTheBackendWasSent) {
   for (int path = 0; path < 4; ++path) {
     VacuumRig r;
     if (path == 1) r.oracle = noSeal;
-    if (path == 2) r.sim.fail_move = "place", r.sim.fail_cause = "seal_lost";
-    if (path == 3) r.sim.fail_move = "approach", r.sim.fail_cause = "timeout";
+    if (path == 2) r.sim.fail_move = "place", r.sim.fail_cause = Cause::kSealLost;
+    if (path == 3) r.sim.fail_move = "approach", r.sim.fail_cause = Cause::kTimeout;
     r.pick();
     expectPublishedWhatWasSent(r);
     EXPECT_TRUE(r.published.empty() || !r.published.back()) << "path " << path;
@@ -117,7 +117,7 @@ TEST(PickThrows, OracleThatThrowsEndsThePickWithTheVacuumOff) {
   r.oracle = [](const VacuumContext&) -> OracleAnswer { throw std::runtime_error("oracle client blew up"); };
   PickOutcome o;
   ASSERT_NO_THROW(o = r.pick());
-  EXPECT_EQ(o.cause, "pick_exception");
+  EXPECT_EQ(o.cause, Cause::kPickException);
   EXPECT_EQ(o.failed_step, "vacuum_on");
   EXPECT_NE(o.detail.find("oracle client blew up"), std::string::npos) << o.detail;
   ASSERT_FALSE(r.published.empty());
@@ -130,7 +130,7 @@ TEST(PickThrows, ThrowBeforeContactLeavesTheVacuumUntouched) {
   r.sim.throw_in = "approach";
   PickOutcome o;
   ASSERT_NO_THROW(o = r.pick());
-  EXPECT_EQ(o.cause, "pick_exception");
+  EXPECT_EQ(o.cause, Cause::kPickException);
   EXPECT_EQ(o.failed_step, "approach");
   EXPECT_TRUE(r.sim.sent.empty());
 }
@@ -143,9 +143,9 @@ TEST(VacuumHeld, FailedCarryRefusesTheNextPickUntilReleased) {
     if (how == "throw")
       r.sim.throw_in = "place";
     else
-      r.sim.fail_move = "place", r.sim.fail_cause = how;
+      r.sim.fail_move = "place", r.sim.fail_cause = Cause::kStateLost;
     PickOutcome o = r.pick();
-    EXPECT_EQ(o.cause, how == "throw" ? "pick_exception" : how);
+    EXPECT_EQ(o.cause, how == "throw" ? Cause::kPickException : Cause::kStateLost);
     EXPECT_EQ(o.failed_step, "place");
     EXPECT_TRUE(r.sim.vacuumOn()) << how;
     EXPECT_TRUE(r.published.back());
@@ -153,7 +153,7 @@ TEST(VacuumHeld, FailedCarryRefusesTheNextPickUntilReleased) {
     EXPECT_TRUE(r.seq.vacuum().held());
     const size_t moves = r.sim.moves.size();
     o = r.pick();
-    EXPECT_EQ(o.cause, "vacuum_held") << how;
+    EXPECT_EQ(o.cause, Cause::kVacuumHeld) << how;
     EXPECT_EQ(o.failed_step, "vacuum");
     EXPECT_FALSE(o.moved);
     EXPECT_EQ(r.sim.moves.size(), moves);
@@ -172,15 +172,15 @@ TEST(VacuumHeld, FailedCarryRefusesTheNextPickUntilReleased) {
 TEST(VacuumHeld, ReleaseRefusedByTheBackendIsAVacuumFault) {
   VacuumRig r;
   r.sim.fail_move = "lift";
-  r.sim.fail_cause = "timeout";
+  r.sim.fail_cause = Cause::kTimeout;
   r.pick();
   r.sim.fail_off = true;
   const Status s = r.seq.releaseVacuum(r.sim);
-  EXPECT_EQ(s.cause, "vacuum_fault");
+  EXPECT_EQ(s.cause, Cause::kVacuumFault);
   EXPECT_EQ(r.seq.vacuum().state(), VacuumState::Unknown);
   EXPECT_FALSE(r.seq.vacuum().held());
   const PickOutcome o = r.pick();  // tries off again: still refused, no motion
-  EXPECT_EQ(o.cause, "vacuum_fault");
+  EXPECT_EQ(o.cause, Cause::kVacuumFault);
   EXPECT_FALSE(o.moved);
   expectPublishedWhatWasSent(r);
 }
@@ -211,11 +211,11 @@ TEST(VacuumOwner, UrScriptLinkDownDuringVacuumOnLeavesTheVacuumUnknown) {
   const std::function<void(bool)> listener = [&](bool on) { published.push_back(on); };
   VacuumSwitch vacuum(listener);
   const Status s = vacuum.on(ur);
-  EXPECT_EQ(s.cause, "backend_error");
+  EXPECT_EQ(s.cause, Cause::kBackendError);
   EXPECT_NE(s.detail.find("state is unknown"), std::string::npos) << s.detail;
   EXPECT_EQ(vacuum.state(), VacuumState::Unknown);
   EXPECT_EQ(published, (std::vector<bool>{true, false}));  // both commands, as sent
-  EXPECT_EQ(vacuum.off(ur).cause, "vacuum_fault");
+  EXPECT_EQ(vacuum.off(ur).cause, Cause::kVacuumFault);
 }
 
 // ---- Every fault at every step, then the next pick: never a motion without a bag while
@@ -232,7 +232,7 @@ TEST(VacuumOwner, NoFaultAtAnyStepLeavesTheVacuumOnForAMotionWithoutABag) {
   for (const auto& m : moves) {
     faults.push_back([m](VacuumRig& r) { r.sim.throw_in = m; });
     faults.push_back([m](VacuumRig& r) { r.sim.fail_off_after = m; });
-    for (const std::string cause : {"timeout", "state_lost", "seal_lost", "backend_error"})
+    for (const Cause cause : {Cause::kTimeout, Cause::kStateLost, Cause::kSealLost, Cause::kBackendError})
       faults.push_back([m, cause](VacuumRig& r) { r.sim.fail_move = m, r.sim.fail_cause = cause; });
   }
   int scenarios = 0;

@@ -21,15 +21,16 @@ class RecordingSim : public ur5sc::SimBackend {
   bool fail_off = false;        // setVacuum(false) fails (link down)
   std::string throw_in;         // this motion throws
   std::string fail_off_after;   // every setVacuum(false) fails once this motion was sent
-  std::string fail_move, fail_cause;
+  std::string fail_move;
+  ur5sc::Cause fail_cause = ur5sc::Cause::kNone;
   std::vector<Move> moves;
   bool maybe_on = false;
 
   ur5sc::Status setVacuum(bool on) override {
     sent.push_back(on);
     if (on) maybe_on = true;  // from here on the valve may be open, whatever the answer
-    if (on && fail_on) return ur5sc::Status::Fail("backend_error", "scripted: link dropped during the command");
-    if (!on && fail_off) return ur5sc::Status::Fail("backend_error", "scripted: link down");
+    if (on && fail_on) return ur5sc::Status::Fail(ur5sc::Cause::kBackendError, "scripted: link dropped during the command");
+    if (!on && fail_off) return ur5sc::Status::Fail(ur5sc::Cause::kBackendError, "scripted: link down");
     const ur5sc::Status s = SimBackend::setVacuum(on);
     if (!on && s.ok) maybe_on = false;
     return s;

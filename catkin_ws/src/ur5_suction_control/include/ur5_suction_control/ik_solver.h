@@ -4,6 +4,7 @@
 #pragma once
 #include <memory>
 #include <random>
+#include "ur5_suction_control/causes.h"
 #include "ur5_suction_control/robot_model.h"
 #include "ur5_suction_control/ur_dh.h"
 
@@ -21,7 +22,7 @@ struct IkConfig {
 struct IkResult {
   bool ok = false;
   JointVector q = JointVector::Zero();
-  std::string cause;   // "" or "unreachable"
+  Cause cause = Cause::kNone;  // or kInvalidInput, kUnreachable
   std::string detail;
   double position_error = 0.0;     // m, by FK
   double orientation_error = 0.0;  // rad, by FK

@@ -29,7 +29,7 @@ class PickRun {
   Status vacuumOff();  // through the sequencer's switch; vacuum_fault when refused
   PickOutcome failThrown(PickState s, const std::string& what);
   Status sealFailure() const;
-  std::string sealVerdictCause() const;  // the simulated world's, "" without one
+  Cause sealVerdictCause() const;  // the simulated world's, kNone without one
 
   PickSequencer& seq_;
   const PickConfig& pc_;

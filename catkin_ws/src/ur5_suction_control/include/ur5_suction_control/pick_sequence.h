@@ -25,9 +25,9 @@ struct PickPlan {
 struct AttemptRecord {
   int grasp_index = -1;
   std::string step;   // failed step ("" = this attempt picked the bag)
-  std::string cause;  // "" on success
+  Cause cause = Cause::kNone;  // kNone on success
   std::string detail;
-  std::string oracle_cause;      // the backend's seal verdict cause after contact ("" = none)
+  Cause oracle_cause = Cause::kNone;  // the backend's seal verdict cause after contact
   bool contact = false;          // the vacuum was switched on against the bag
   double vacuum_pressure = 0.0;  // Pa at the end of the seal wait
   double start_time = 0.0, end_time = 0.0;
@@ -35,8 +35,9 @@ struct AttemptRecord {
 
 struct PickOutcome {
   bool success = false;
-  std::string cause, detail, failed_step;
-  std::string oracle_cause;  // the backend's seal verdict cause at the failure ("" = none)
+  Cause cause = Cause::kNone;
+  std::string detail, failed_step;
+  Cause oracle_cause = Cause::kNone;  // the backend's seal verdict cause at the failure
   int attempts = 0;
   int grasp_index = -1;      // which of the given grasps was used
   double cycle_time = 0.0;   // backend seconds (simulated seconds for sim)

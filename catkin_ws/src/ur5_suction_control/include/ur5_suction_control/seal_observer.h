@@ -4,7 +4,7 @@
 // interface (backend.h) holds nothing of this; the sim backend implements it and the pick
 // sequence tells it when the backend it drives is one.
 #pragma once
-#include <string>
+#include "ur5_suction_control/causes.h"
 #include <Eigen/Geometry>
 
 namespace ur5sc {
@@ -23,9 +23,9 @@ class SealObserver {
   virtual void contactMade(const VacuumContext& ctx) = 0;
   // The next motion lifts the grasped object.
   virtual void liftStarts() = 0;
-  // The physical cause of the last seal verdict (sim: the oracle's cause name), "" when
+  // The physical cause of the last seal verdict (sim: the oracle's cause), kNone when
   // there is none; a typed field so no one parses a diagnosis.
-  virtual std::string sealVerdictCause() const = 0;
+  virtual Cause sealVerdictCause() const = 0;
 };
 
 }  // namespace ur5sc

@@ -15,7 +15,8 @@ struct OracleAnswer {
   bool sealed = false;
   double vacuum_pressure = 0.0;
   bool success = false;
-  std::string cause, detail;
+  Cause cause = Cause::kNone;
+  std::string detail;
   double seal_lost_after = -1.0;
 };
 using OracleFn = std::function<OracleAnswer(const VacuumContext&)>;
@@ -49,7 +50,7 @@ class SimBackend : public Backend, public SealObserver {
   std::string diagnosis() override;
   void contactMade(const VacuumContext& ctx) override { contact_ = ctx; }
   void liftStarts() override;
-  std::string sealVerdictCause() const override { return answer_.ok ? answer_.cause : ""; }
+  Cause sealVerdictCause() const override { return answer_.ok ? answer_.cause : Cause::kNone; }
   void setJoints(const JointVector& q) { q_ = q; qd_.setZero(); }
   bool vacuumOn() const { return vacuum_on_; }
 

@@ -22,7 +22,12 @@ namespace {
 
 class ControllerNode {
  public:
-  ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : p_(readParameters(pnh)), pacer_(p_.time_scale) {
+  ControllerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh)
+      : p_([&pnh] {
+          RosParamSource src(pnh);
+          return readParameters(src);
+        }()),
+        pacer_(p_.time_scale) {
     model_ = RobotModel::fromFile(p_.urdf_path, p_.cfg.base_frame, p_.cfg.tcp_frame);
     if (model_->jointNames() != p_.cfg.joint_names)
       badParam("config_path", "joint_names do not match the URDF chain");
@@ -86,7 +91,7 @@ class ControllerNode {
       const StateSample st = backend_->jointState();
       const Status ok = checkJointState(st, *model_, p_.cfg.pick.max_state_age);
       if (!ok.ok) {
-        ROS_WARN_THROTTLE(2.0, "controller_node: not publishing joint_states: %s: %s", ok.cause.c_str(),
+        ROS_WARN_THROTTLE(2.0, "controller_node: not publishing joint_states: %s: %s", causeName(ok.cause).c_str(),
                           ok.detail.c_str());
         return;
       }

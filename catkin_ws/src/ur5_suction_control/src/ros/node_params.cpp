@@ -8,15 +8,14 @@ namespace ur5sc {
 namespace {
 
 template <typename T>
-T param(ros::NodeHandle& pnh, const std::string& name, const T& def) {
+T param(ParamSource& src, const std::string& name, const T& def) {
   T v;
-  pnh.param<T>(name, v, def);
-  return v;
+  return src.get(name, v) ? v : def;
 }
 
 // The config file, with the safety bounds the node's parameters override, validated with
 // it in one place.
-ControllerConfig readConfig(ros::NodeHandle& pnh, const std::string& config_path) {
+ControllerConfig readConfig(ParamSource& src, const std::string& config_path) {
   ControllerConfig cfg;
   try {
     cfg = loadControllerConfig(config_path);
@@ -24,9 +23,9 @@ ControllerConfig readConfig(ros::NodeHandle& pnh, const std::string& config_path
     badParam("config_path", std::string("(") + config_path + "): " + e.what());
   }
   cfg.pick.max_approach_tilt =
-      param<double>(pnh, "max_approach_tilt_deg", cfg.pick.max_approach_tilt * 180.0 / M_PI) * M_PI / 180.0;
-  cfg.pick.max_state_age = param<double>(pnh, "max_state_age", cfg.pick.max_state_age);
-  cfg.pick.max_seal_attempts = param<int>(pnh, "max_seal_attempts", cfg.pick.max_seal_attempts);
+      param<double>(src, "max_approach_tilt_deg", cfg.pick.max_approach_tilt * 180.0 / M_PI) * M_PI / 180.0;
+  cfg.pick.max_state_age = param<double>(src, "max_state_age", cfg.pick.max_state_age);
+  cfg.pick.max_seal_attempts = param<int>(src, "max_seal_attempts", cfg.pick.max_seal_attempts);
   try {
     validateConfig(cfg);
   } catch (const std::exception& e) {
@@ -36,12 +35,12 @@ ControllerConfig readConfig(ros::NodeHandle& pnh, const std::string& config_path
   return cfg;
 }
 
-void readRobotLink(ros::NodeHandle& pnh, NodeParams& p) {
-  p.ur_host = param<std::string>(pnh, "robot_host", "192.168.1.10");
-  p.ur_script_port = param<int>(pnh, "script_port", 30002);
-  p.ur_rt_port = param<int>(pnh, "rt_port", 30003);
-  p.ur_vacuum_output = param<int>(pnh, "vacuum_output", 0);
-  p.ur_vacuum_input = param<int>(pnh, "vacuum_sensor_input", 0);
+void readRobotLink(ParamSource& src, NodeParams& p) {
+  p.ur_host = param<std::string>(src, "robot_host", "192.168.1.10");
+  p.ur_script_port = param<int>(src, "script_port", 30002);
+  p.ur_rt_port = param<int>(src, "rt_port", 30003);
+  p.ur_vacuum_output = param<int>(src, "vacuum_output", 0);
+  p.ur_vacuum_input = param<int>(src, "vacuum_sensor_input", 0);
   if (p.ur_vacuum_output < 0 || p.ur_vacuum_output > 7) badParam("vacuum_output", "must be 0..7");
   if (p.ur_vacuum_input < 0 || p.ur_vacuum_input > 7) badParam("vacuum_sensor_input", "must be 0..7");
 }
@@ -58,33 +57,33 @@ void readRobotLink(ros::NodeHandle& pnh, NodeParams& p) {
   fatal("parameter ~" + name + " " + why);
 }
 
-NodeParams readParameters(ros::NodeHandle& pnh) {
+NodeParams readParameters(ParamSource& src) {
   NodeParams p;
   const std::string share = ros::package::getPath("ur5_suction_control");
-  p.urdf_path = param<std::string>(pnh, "urdf_path", share + "/urdf/ur5_suction.urdf");
-  p.config_path = param<std::string>(pnh, "config_path", share + "/config/controller.yaml");
-  p.cfg = readConfig(pnh, p.config_path);
-  p.backend_name = param<std::string>(pnh, "backend", "sim");
+  p.urdf_path = param<std::string>(src, "urdf_path", share + "/urdf/ur5_suction.urdf");
+  p.config_path = param<std::string>(src, "config_path", share + "/config/controller.yaml");
+  p.cfg = readConfig(src, p.config_path);
+  p.backend_name = param<std::string>(src, "backend", "sim");
   if (p.backend_name != "sim" && p.backend_name != "urscript")
     badParam("backend", "must be 'sim' or 'urscript' (got '" + p.backend_name + "')");
-  p.time_scale = param<double>(pnh, "time_scale", 1.0);
+  p.time_scale = param<double>(src, "time_scale", 1.0);
   if (!(p.time_scale > 0.0) || !std::isfinite(p.time_scale)) badParam("time_scale", "must be > 0");
-  p.publish_rate = param<double>(pnh, "publish_rate", 50.0);
+  p.publish_rate = param<double>(src, "publish_rate", 50.0);
   if (!(p.publish_rate > 0.0 && p.publish_rate <= 1000.0)) badParam("publish_rate", "must be in (0, 1000] Hz");
-  p.tf_timeout = param<double>(pnh, "tf_timeout", 0.5);
+  p.tf_timeout = param<double>(src, "tf_timeout", 0.5);
   if (!(p.tf_timeout >= 0.0)) badParam("tf_timeout", "must be >= 0 s");
-  p.oracle_service = param<std::string>(pnh, "oracle_service", "check_grasp");
-  p.oracle_timeout = param<double>(pnh, "oracle_timeout", 5.0);
+  p.oracle_service = param<std::string>(src, "oracle_service", "check_grasp");
+  p.oracle_timeout = param<double>(src, "oracle_timeout", 5.0);
   if (!(p.oracle_timeout > 0.0)) badParam("oracle_timeout", "must be > 0 s");
-  p.scene_id = param<std::string>(pnh, "scene_id", "");
+  p.scene_id = param<std::string>(src, "scene_id", "");
   std::vector<double> q0;
-  if (pnh.getParam("initial_joints", q0)) {
+  if (src.get("initial_joints", q0)) {
     if (q0.size() != 6) badParam("initial_joints", "must have 6 values (rad)");
     for (int i = 0; i < 6; ++i) p.initial_joints[i] = q0[i];
   } else {
     p.initial_joints = p.cfg.pick.home_joints;
   }
-  readRobotLink(pnh, p);
+  readRobotLink(src, p);
   return p;
 }
 

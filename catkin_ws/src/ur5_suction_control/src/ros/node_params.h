@@ -3,6 +3,7 @@
 #pragma once
 #include <ros/ros.h>
 #include <string>
+#include <vector>
 #include "ur5_suction_control/config.h"
 
 namespace ur5sc {
@@ -15,7 +16,31 @@ struct NodeParams {
   JointVector initial_joints;
 };
 
-NodeParams readParameters(ros::NodeHandle& pnh);
+// Where the parameters come from: the node's private NodeHandle, or a table in a test
+// (which records the names asked: the README's parameter table is checked against them).
+class ParamSource {
+ public:
+  virtual ~ParamSource() = default;
+  // False when the parameter is not set (or not of this type): the default applies.
+  virtual bool get(const std::string& name, double& v) = 0;
+  virtual bool get(const std::string& name, int& v) = 0;
+  virtual bool get(const std::string& name, std::string& v) = 0;
+  virtual bool get(const std::string& name, std::vector<double>& v) = 0;
+};
+
+class RosParamSource : public ParamSource {
+ public:
+  explicit RosParamSource(ros::NodeHandle& pnh) : pnh_(pnh) {}
+  bool get(const std::string& name, double& v) override { return pnh_.getParam(name, v); }
+  bool get(const std::string& name, int& v) override { return pnh_.getParam(name, v); }
+  bool get(const std::string& name, std::string& v) override { return pnh_.getParam(name, v); }
+  bool get(const std::string& name, std::vector<double>& v) override { return pnh_.getParam(name, v); }
+
+ private:
+  ros::NodeHandle& pnh_;
+};
+
+NodeParams readParameters(ParamSource& src);
 
 [[noreturn]] void fatal(const std::string& what);
 [[noreturn]] void badParam(const std::string& name, const std::string& why);

@@ -23,8 +23,10 @@ OracleAnswer fromResponse(const bag_msgs::CheckGrasp::Response& r) {
   a.sealed = r.sealed;
   a.vacuum_pressure = r.vacuum_pressure;
   a.success = r.success;
-  a.cause = r.cause;
+  a.cause = causeFromName(r.cause);  // the oracle's text, typed once here
   a.detail = r.detail;
+  if (a.cause == Cause::kUnknown && r.cause != causeName(Cause::kUnknown))
+    a.detail = "cause '" + r.cause + "' is not a bag_msgs/PickCause name; " + a.detail;
   a.seal_lost_after = r.seal_lost_after;
   return a;
 }

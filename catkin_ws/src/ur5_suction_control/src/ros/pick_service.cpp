@@ -8,11 +8,12 @@
 namespace ur5sc {
 namespace {
 
-// The typed codes beside the cause names (bag_msgs/PickCause).
-bag_msgs::PickResult& withCodes(bag_msgs::PickResult& r) {
-  r.cause_code = causeCode(r.cause);
-  r.oracle_cause_code = causeCode(r.oracle_cause);
-  return r;
+// A result's cause fields, name and code, both from the typed cause.
+void setCauses(bag_msgs::PickResult& r, Cause cause, Cause oracle_cause = Cause::kNone) {
+  r.cause = causeName(cause);
+  r.cause_code = causeCode(cause);
+  r.oracle_cause = causeName(oracle_cause);
+  r.oracle_cause_code = causeCode(oracle_cause);
 }
 
 bag_msgs::PickAttempt attemptMessage(const AttemptRecord& a, const geometry_msgs::PoseStamped& grasp) {
@@ -20,9 +21,9 @@ bag_msgs::PickAttempt attemptMessage(const AttemptRecord& a, const geometry_msgs
   m.grasp_index = a.grasp_index;
   m.grasp_pose = grasp;
   m.step = a.step;
-  m.cause = a.cause;
+  m.cause = causeName(a.cause);
   m.cause_code = causeCode(a.cause);
-  m.oracle_cause = a.oracle_cause;
+  m.oracle_cause = causeName(a.oracle_cause);
   m.oracle_cause_code = causeCode(a.oracle_cause);
   m.detail = a.detail;
   m.contact = a.contact;
@@ -33,10 +34,9 @@ bag_msgs::PickAttempt attemptMessage(const AttemptRecord& a, const geometry_msgs
 }
 
 bool refuse(bag_msgs::PickRanked::Response& res, const std::string& detail) {
-  res.result.cause = "invalid_input";
+  setCauses(res.result, Cause::kInvalidInput);
   res.result.detail = detail;
   ROS_ERROR_THROTTLE(1.0, "controller_node: pick_ranked refused: %s", res.result.detail.c_str());
-  withCodes(res.result);
   return true;
 }
 
@@ -91,30 +91,28 @@ bool PickService::toBase(const geometry_msgs::PoseStamped& in, Pose& out, std::s
 
 bag_msgs::PickResult PickService::runPick(const std::vector<geometry_msgs::PoseStamped>& msgs,
                                           int max_seal_attempts, std::vector<bag_msgs::PickAttempt>* attempts) {
-  bag_msgs::PickResult r;
   try {
-    r = runPickUncoded(msgs, max_seal_attempts, attempts);
+    return runPickUnguarded(msgs, max_seal_attempts, attempts);
   } catch (const std::exception& e) {  // the core catches the pick's own; this is the wrapper's
-    r = thrown(e.what());
+    return thrown(e.what());
   } catch (...) {
-    r = thrown("an exception that is not a std::exception");
+    return thrown("an exception that is not a std::exception");
   }
-  return withCodes(r);
 }
 
 bag_msgs::PickResult PickService::thrown(const std::string& what) {
   bag_msgs::PickResult r;
   r.header.stamp = ros::Time::now();
   r.header.frame_id = cfg_.base_frame;
-  r.cause = "pick_exception";
+  setCauses(r, Cause::kPickException);
   r.detail = "controller_node threw: " + what + "; vacuum " + seq_.vacuum().describe();
   ROS_ERROR("pick: %s", r.detail.c_str());
   return r;
 }
 
-bag_msgs::PickResult PickService::runPickUncoded(const std::vector<geometry_msgs::PoseStamped>& msgs,
-                                                 int max_seal_attempts,
-                                                 std::vector<bag_msgs::PickAttempt>* attempts) {
+bag_msgs::PickResult PickService::runPickUnguarded(const std::vector<geometry_msgs::PoseStamped>& msgs,
+                                                   int max_seal_attempts,
+                                                   std::vector<bag_msgs::PickAttempt>* attempts) {
   bag_msgs::PickResult r;
   r.header.stamp = ros::Time::now();
   r.header.frame_id = cfg_.base_frame;
@@ -125,7 +123,7 @@ bag_msgs::PickResult PickService::runPickUncoded(const std::vector<geometry_msgs
     std::string why;
     if (!toBase(m, P, why)) {
       r.success = false;
-      r.cause = "invalid_input";
+      setCauses(r, Cause::kInvalidInput);
       r.detail = why;
       r.grasp_pose = m;
       return r;
@@ -139,7 +137,7 @@ bag_msgs::PickResult PickService::runPickUncoded(const std::vector<geometry_msgs
   }
   BusyGuard busy(busy_);
   if (!busy.owns()) {
-    r.cause = "busy";
+    setCauses(r, Cause::kBusy);
     r.detail = "another pick is running";
     return r;
   }
@@ -156,8 +154,7 @@ bag_msgs::PickResult PickService::resultOf(const PickOutcome& o, const std::vect
   r.header.stamp = ros::Time::now();
   r.header.frame_id = cfg_.base_frame;
   r.success = o.success;
-  r.cause = o.cause;
-  r.oracle_cause = o.oracle_cause;
+  setCauses(r, o.cause, o.oracle_cause);
   r.detail = o.detail;
   r.attempts = o.attempts;
   r.cycle_time = o.cycle_time;
@@ -165,7 +162,7 @@ bag_msgs::PickResult PickService::resultOf(const PickOutcome& o, const std::vect
   if (o.success)
     ROS_INFO("pick: success in %.2f s (simulated for sim), %s", o.cycle_time, o.detail.c_str());
   else
-    ROS_WARN("pick: failed, cause=%s: %s", o.cause.c_str(), o.detail.c_str());
+    ROS_WARN("pick: failed, cause=%s: %s", r.cause.c_str(), o.detail.c_str());
   return r;
 }
 
@@ -187,7 +184,7 @@ bool PickService::onPick(bag_msgs::Pick::Request& req, bag_msgs::Pick::Response&
   std::vector<geometry_msgs::PoseStamped> all{req.grasp};
   all.insert(all.end(), req.fallbacks.begin(), req.fallbacks.end());
   res.result = runPick(all);
-  if (res.result.cause == "invalid_input")
+  if (res.result.cause_code == causeCode(Cause::kInvalidInput))
     ROS_ERROR_THROTTLE(1.0, "controller_node: pick request refused: %s", res.result.detail.c_str());
   else
     pub_result_.publish(res.result);
@@ -199,7 +196,7 @@ bool PickService::onPickRanked(bag_msgs::PickRanked::Request& req, bag_msgs::Pic
     return refuse(res, "max_seal_attempts must be in [0, 100] (0 = the node's ~max_seal_attempts)");
   if (req.grasps.empty()) return refuse(res, "no grasp pose given");
   res.result = runPick(req.grasps, req.max_seal_attempts, &res.attempts);
-  if (res.result.cause == "invalid_input")
+  if (res.result.cause_code == causeCode(Cause::kInvalidInput))
     ROS_ERROR_THROTTLE(1.0, "controller_node: pick_ranked refused: %s", res.result.detail.c_str());
   else
     pub_result_.publish(res.result);
@@ -210,13 +207,13 @@ bool PickService::onPickRanked(bag_msgs::PickRanked::Request& req, bag_msgs::Pic
 bool PickService::onReleaseVacuum(bag_msgs::ReleaseVacuum::Request&, bag_msgs::ReleaseVacuum::Response& res) {
   BusyGuard busy(busy_);
   if (!busy.owns()) {
-    res.cause = "busy";
+    res.cause = causeName(Cause::kBusy);
     res.detail = "a pick is running";
     return true;
   }
   const Status s = seq_.releaseVacuum(backend_);
   res.success = s.ok;
-  res.cause = s.cause;
+  res.cause = causeName(s.cause);
   res.detail = s.ok ? "vacuum off" : s.detail;
   ROS_INFO("release_vacuum: %s %s", res.cause.c_str(), res.detail.c_str());
   return true;

@@ -69,14 +69,15 @@ int main(int argc, char** argv) {
       for (double v : quat) qn += v * v;
       for (double v : xyz) ok = ok && std::isfinite(v);
       if (!ok || !(std::fabs(std::sqrt(qn) - 1.0) < 1e-3)) {
-        std::cout << "{\"ok\": false, \"cause\": \"invalid_input\", \"detail\": \"need xyz[3] and a unit quat_xyzw[4]\"}" << std::endl;
+        std::cout << "{\"ok\": false, \"cause\": \"" << causeName(Cause::kInvalidInput)
+                  << "\", \"detail\": \"need xyz[3] and a unit quat_xyzw[4]\"}" << std::endl;
         continue;
       }
       const Pose T = makePose(Eigen::Vector3d(xyz[0], xyz[1], xyz[2]),
                               Eigen::Quaterniond(quat[3], quat[0], quat[1], quat[2]));
       const IkResult r = ik.solve(T, current);
       if (!r.ok) {
-        std::cout << "{\"ok\": false, \"cause\": \"" << r.cause << "\", \"detail\": \"" << esc(r.detail) << "\"}" << std::endl;
+        std::cout << "{\"ok\": false, \"cause\": \"" << causeName(r.cause) << "\", \"detail\": \"" << esc(r.detail) << "\"}" << std::endl;
         continue;
       }
       char buf[512];
