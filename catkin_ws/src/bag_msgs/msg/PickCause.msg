@@ -1,8 +1,9 @@
 # The one list of causes a suction pick can end with, as codes. A cause's name (the string
 # carried beside each code, and written to the experiment's trials.csv) is its constant in
-# lower case; NONE ("") means success. ur5_suction_control generates its C++ name table
-# from this file at build time and bag_sim.causes reads these constants in Python, so a
-# cause is added here and nowhere else (a list of causes elsewhere names these constants).
+# lower case; NONE ("") means success. ur5_suction_control generates its C++ type (enum
+# Cause, FOO_BAR = n is Cause::kFooBar) and name table from this file at build time and
+# bag_sim.causes reads these constants in Python, so a cause is added here and nowhere
+# else (a list of causes elsewhere names these constants).
 # Codes are stable: append, never renumber; each feature has its range (the comments below).
 uint8 NONE = 0
 # the controller (ur5_suction_control): input, planning and safety checks
