@@ -107,6 +107,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_intrinsics.cpp
     test/test_seal_aware.cpp
     test/test_seal_aware_sensor.cpp
+    test/test_seal_body.cpp
     test/test_fusion.cpp
     test/test_stream.cpp
     test/test_stamp_pairing.cpp)

@@ -9,6 +9,7 @@
 
 #include "bag_perception/grasp.h"
 #include "bag_perception/preprocess.h"
+#include "bag_perception/seal/noise.h"
 #include "bag_perception/seal_aware.h"
 #include "synthetic_scenes.h"
 
@@ -58,8 +59,9 @@ bp::SealAwareResult run(const bp::Cloud::Ptr& cloud, const bp::SealAwareConfig& 
   return bp::sealAwareGrasps(cloud, tablePlane(), bp::NormalConfig(), scoring, config, box);
 }
 
+// The cup radius plus the outline margin at the depth of a face 30 mm above the table.
 float footprint(const bp::SealAwareConfig& c = bp::SealAwareConfig()) {
-  return static_cast<float>(c.cup_radius + c.edge_margin);
+  return static_cast<float>(c.cup_radius + bp::seal::outlineMargin(c, kTableZ - 0.03f));
 }
 
 }  // namespace

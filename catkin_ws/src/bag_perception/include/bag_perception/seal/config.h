@@ -8,20 +8,29 @@ namespace bag_perception {
 struct SealAwareConfig {
   // Cup rim radius (m): the paper's 50 mm cup.
   double cup_radius = 0.025;
-  // The footprint (cup_radius + edge_margin) must lie inside the outline and the body.
-  // 0 by default: both distances already run to the centre of the outermost inside cell
-  // (half a cell short), and a rim that leaves the bag loses coverage and planarity; a
-  // 5 mm margin rejected small-bag patches that seal.
-  double edge_margin = 0.0;
+  // The footprint (cup_radius + the outline margin) must lie inside the outline and the
+  // body. The margin is the outline's own uncertainty from the sensor (seal/noise.h,
+  // outlineMargin): a depth silhouette is placed to about a pixel either way (the mixed
+  // pixels at a depth edge), so edge_pixels pixel footprints z / focal_px at the cluster's
+  // depth z, less the half cell by which the distances already fall short (they run to
+  // the centre of the outermost inside cell). 2 px at 0.55-0.65 m is 2.5-2.9 mm: a margin
+  // of 0-0.4 mm on the 5 mm grid, 4 mm at 1.5 m.
+  double edge_pixels = 2.0;
   // Cell edge (m) of the outline grid in the bag's principal plane.
   double grid_resolution = 0.005;
-  // Body = cells within body_drop (m) of the bag's top (95th height percentile along
-  // the plane normal); the seam flange and ports lie lower (a frozen 500 ml bag's top is
-  // 30-40 mm above its flange). The body's slopes are left to the rim checks. A bag prior:
-  // only applied (the port_or_seam check) where bag_priors says the object is a bag.
-  double body_drop = 0.02;
+  // Body = cells whose top rises at least body_fraction of the cluster's own relief above
+  // its flange level (seal/grid.h, bodyFloor): the relief is the top (95th percentile of
+  // the point heights along the plane normal) less the flange level (20th percentile of
+  // the cells' top heights: the seam flange around the body is a quarter to a third of a
+  // bag's cells; tubing and ports hanging below it are fewer). Measured per cloud, so it
+  // holds for any dome height: 0.5 puts the floor midway, a 50 mm bag keeps its upper
+  // 25 mm, a 15 mm dome its flat top. A floor within 3 sigma_z of the top (a relief the
+  // depth noise cannot resolve) drops to top - 3 sigma_z: a flange 10 mm below a flat top
+  // at 0.8 m lies 3.3 mm under it. The body's slopes are left to the rim checks. A bag
+  // prior: only applied (the port_or_seam check) where bag_priors says the object is a bag.
+  double body_fraction = 0.5;
   // Whether the object is a blood bag, so that the bag priors hold (port_or_seam: cells
-  // below body_drop are the seam flange and ports; a carton or box seen obliquely has faces
+  // below the body floor are the seam flange and ports; a carton or box seen obliquely has faces
   // that low): 1 = a bag, 0 = not a bag, -1 = a bag exactly when a detector box comes with
   // the frame (bag_detector_py detects bags). The detector box's own priors (the footprint
   // inside the box, its centre in the centre of mass) apply with a box only, hence to bags.

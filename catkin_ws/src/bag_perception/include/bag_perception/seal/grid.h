@@ -34,6 +34,9 @@ struct PlaneGrid {
   std::vector<float> outline_distance;  // m
   std::vector<float> body_distance;     // m
   float top = 0;                        // 95th height percentile (m along e3)
+  float flange_level = 0;               // 20th percentile of the cells' top heights (m along e3)
+  float body_floor = 0;                 // body = cells whose top reaches this (m along e3)
+  float depth = 0;                      // of the origin from the viewpoint (m)
 
   bool onLattice(int index, int stride) const {
     return (index % width) % stride == 0 && (index / width) % stride == 0;
@@ -48,6 +51,11 @@ struct PlaneGrid {
     return true;
   }
 };
+
+// The body's floor (m along e3) from the cloud's own heights: body_fraction of the relief
+// (top - flange_level) above the flange level, but at most top - noise_band (a relief the
+// depth noise cannot resolve leaves everything within the noise of the top in the body).
+float bodyFloor(float top, float flange_level, float noise_band, double body_fraction);
 
 // The grid of the cluster in its principal plane (PCA; the table normal when the thin
 // axis is more than 60 deg off it), e3 oriented toward the viewpoint.

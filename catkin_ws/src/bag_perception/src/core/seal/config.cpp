@@ -9,12 +9,12 @@ std::string validate(const SealAwareConfig& c) {
   std::ostringstream err;
   if (!(c.cup_radius > 0.0 && c.cup_radius <= 0.1))
     err << "seal_cup_radius must be in (0, 0.1] m, got " << c.cup_radius;
-  else if (!(c.edge_margin >= 0.0 && c.edge_margin <= 0.1))
-    err << "seal_edge_margin must be in [0, 0.1] m, got " << c.edge_margin;
+  else if (!(c.edge_pixels >= 0.0 && c.edge_pixels <= 20.0))
+    err << "seal_edge_pixels must be in [0, 20] px, got " << c.edge_pixels;
   else if (!(c.grid_resolution >= 0.001 && c.grid_resolution <= 0.02))
     err << "seal_grid_resolution must be in [0.001, 0.02] m, got " << c.grid_resolution;
-  else if (!(c.body_drop > 0.0 && c.body_drop <= 0.2))
-    err << "seal_body_drop must be in (0, 0.2] m, got " << c.body_drop;
+  else if (!(c.body_fraction > 0.0 && c.body_fraction < 1.0))
+    err << "seal_body_fraction must be in (0, 1), got " << c.body_fraction;
   else if (c.candidate_stride < 1 || c.candidate_stride > 10)
     err << "seal_candidate_stride must be in [1, 10], got " << c.candidate_stride;
   else if (c.refine_candidates < 0 || c.refine_candidates > 1000)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "bag_perception/seal/noise.h"
 #include "bag_perception/seal/pca.h"
 
 namespace bag_perception {
@@ -92,9 +93,21 @@ constexpr int kPad = 2;
 constexpr int kMaxCellsPerSide = 1000;
 // The bag's top: this percentile of the heights along the plane normal.
 constexpr double kTopPercentile = 0.95;
+// Its flange level: this percentile of the occupied cells' top heights. Cells, not points:
+// the flange level is where the film lies flat, whatever the point density there. Not the
+// lowest cells: tubing draped off a support and a port end beyond a platform's edge hang
+// below the flange (up to ~10 % of the cells of a bag on a tilted platform, measured on
+// dev scenes), while the seam flange around the body is 25-40 % of them.
+constexpr double kFlangePercentile = 0.2;
 // A cluster without a clear thin axis (a cap seen edge-on): a thin axis this far from the
 // table normal gives way to the table normal.
 constexpr float kMaxPlaneTilt = 60.0f * static_cast<float>(M_PI) / 180.0f;
+
+float percentile(std::vector<float> values, double q) {
+  const std::size_t n = static_cast<std::size_t>(q * (values.size() - 1));
+  std::nth_element(values.begin(), values.begin() + n, values.end());
+  return values[n];
+}
 
 // origin = centroid, e3 = the thin axis toward the viewpoint, e1 = the long axis in the plane.
 void setPrincipalFrame(const Cloud& cloud, const PlaneModel& table, const Eigen::Vector3f& viewpoint, PlaneGrid* g) {
@@ -132,21 +145,28 @@ std::vector<float> layOut(const Cloud& cloud, PlaneGrid* g) {
   return heights;
 }
 
-float topHeight(std::vector<float> heights) {
-  const std::size_t n = static_cast<std::size_t>(kTopPercentile * (heights.size() - 1));
-  std::nth_element(heights.begin(), heights.begin() + n, heights.end());
-  return heights[n];
+// The highest point height of every occupied cell.
+std::vector<float> cellTops(const Cloud& cloud, const std::vector<float>& heights, const PlaneGrid& g) {
+  std::vector<float> top(static_cast<std::size_t>(g.width) * g.height, -kInf);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    int c;
+    if (g.cell(cloud.points[i].getVector3fMap(), &c)) top[c] = std::max(top[c], heights[i]);
+  }
+  std::vector<float> occupied;
+  for (float t : top)
+    if (t > -kInf) occupied.push_back(t);
+  return occupied;
 }
 
 struct Masks {
   std::vector<unsigned char> outline, body;
 };
 
-// The occupied cells (outline) and those within body_drop of the top (body), closed.
-Masks outlineAndBody(const Cloud& cloud, const std::vector<float>& heights, const PlaneGrid& g, double body_drop) {
+// The occupied cells (outline) and those reaching the body floor (body), closed.
+Masks outlineAndBody(const Cloud& cloud, const std::vector<float>& heights, const PlaneGrid& g) {
   const int cells = g.width * g.height;
   std::vector<unsigned char> occupied(cells, 0), body(cells, 0);
-  const float body_floor = g.top - static_cast<float>(body_drop);
+  const float body_floor = g.body_floor;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     int c;
     if (!g.cell(cloud.points[i].getVector3fMap(), &c)) continue;
@@ -224,14 +244,22 @@ std::vector<unsigned char> fillEnclosed(std::vector<unsigned char> m, int w, int
   return m;
 }
 
+float bodyFloor(float top, float flange_level, float noise_band, double body_fraction) {
+  const float floor = flange_level + static_cast<float>(body_fraction) * (top - flange_level);
+  return std::min(floor, top - noise_band);
+}
+
 PlaneGrid buildGrid(const Cloud& cloud, const PlaneModel& table, const Eigen::Vector3f& viewpoint,
                     const SealAwareConfig& config) {
   PlaneGrid g;
   g.res = static_cast<float>(config.grid_resolution);
   setPrincipalFrame(cloud, table, viewpoint, &g);
   const std::vector<float> heights = layOut(cloud, &g);
-  g.top = topHeight(heights);
-  const Masks masks = outlineAndBody(cloud, heights, g, config.body_drop);
+  g.top = percentile(heights, kTopPercentile);
+  g.flange_level = percentile(cellTops(cloud, heights, g), kFlangePercentile);
+  g.depth = static_cast<float>(depthFrom(viewpoint, g.origin));
+  g.body_floor = bodyFloor(g.top, g.flange_level, static_cast<float>(noiseBand(config, g.depth)), config.body_fraction);
+  const Masks masks = outlineAndBody(cloud, heights, g);
   g.outline_distance = metresToOutside(masks.outline, g);
   g.body_distance = metresToOutside(masks.body, g);
   return g;

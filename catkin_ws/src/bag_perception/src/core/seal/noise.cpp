@@ -18,7 +18,7 @@ constexpr int kNominalInteriorCells = 16;
 
 // Standard deviation (m) of the mean depth over a patch of `area` (m^2) at depth z.
 double patchNoise(const SealAwareConfig& c, double z, double cos_incidence, double area) {
-  const double sigma_z = c.depth_noise * z * z;
+  const double sigma_z = depthSigma(c, z);
   const double pixels = std::max(1.0, area * c.focal_px * c.focal_px * cos_incidence / (z * z));
   return sigma_z / std::sqrt(pixels);
 }
@@ -27,10 +27,26 @@ double widened(double limit, double noise) { return std::sqrt(limit * limit + kN
 
 }  // namespace
 
+double depthFrom(const Eigen::Vector3f& viewpoint, const Eigen::Vector3f& p) {
+  const Eigen::Vector3d ray = (p - viewpoint).cast<double>();
+  return ray.z() > 0.0 ? ray.z() : ray.norm();
+}
+
+double depthSigma(const SealAwareConfig& c, double z) {
+  return std::isfinite(z) && z > 0.0 ? c.depth_noise * z * z : 0.0;
+}
+
+double noiseBand(const SealAwareConfig& c, double z) { return kNoiseSigmas * depthSigma(c, z); }
+
+double outlineMargin(const SealAwareConfig& c, double z) {
+  if (!(std::isfinite(z) && z > 0.0)) return 0.0;
+  return std::max(0.0, c.edge_pixels * z / c.focal_px - 0.5 * c.grid_resolution);
+}
+
 SealTolerances sealTolerances(const SealAwareConfig& c, const Eigen::Vector3f& centre, const Eigen::Vector3f& axis,
                               const Eigen::Vector3f& viewpoint, int interior_cells) {
   const Eigen::Vector3d ray = (centre - viewpoint).cast<double>();
-  const double z = ray.z() > 0.0 ? ray.z() : ray.norm();
+  const double z = depthFrom(viewpoint, centre);
   const double cos_incidence =
       std::max(kMinCosIncidence, std::abs(axis.cast<double>().normalized().dot(ray.normalized())));
   const double R = c.cup_radius, band = c.rim_band;

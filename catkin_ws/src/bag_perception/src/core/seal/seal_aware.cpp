@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bag_perception/seal/explain.h"
+#include "bag_perception/seal/noise.h"
 #include "bag_perception/seal/ranking.h"
 #include "bag_perception/seal/search.h"
 #include "bag_perception/seal/support.h"
@@ -72,7 +73,7 @@ SealAwareResult sealAwareGrasps(const Cloud::ConstPtr& bag_cloud, const PlaneMod
   result.bag_priors = config.bag_priors == 1 || (config.bag_priors == -1 && box != nullptr);
   const seal::SearchContext context{body, grid, neighbours, config, scoring, box, table.normal.normalized(),
                                     result.support_normal, result.centre_of_mass,
-                                    static_cast<float>(config.cup_radius + config.edge_margin),
+                                    static_cast<float>(config.cup_radius + seal::outlineMargin(config, grid.depth)),
                                     normal_config.viewpoint, result.bag_priors};
   seal::TurnSearch search = seal::searchWithTurnFallback(context, &timer);
   result.evaluated = search.projected;
