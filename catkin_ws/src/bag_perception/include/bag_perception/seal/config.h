@@ -76,7 +76,9 @@ struct SealAwareConfig {
   double max_support_angle = 0.52;
   // The approach is the rim plane's normal turned toward the table normal by up to this
   // (rad): a retractable cup seats within ~20-30 deg of the surface (catalogues), and
-  // 15 deg of turn stretches the rim by 3.5 % (the stretch check sees it).
+  // 15 deg of turn stretches the rim by 3.5 % (the stretch check sees it). The seal_aware
+  // presets set 0: a turned cup has less angular tolerance left for the bag's rocking
+  // under the push (README, "Predicted seal").
   double max_approach_tilt = 0.26;
   // Moment arm (m) that costs 1 in the hold term (distance from the centre of mass).
   double moment_arm_scale = 0.06;
