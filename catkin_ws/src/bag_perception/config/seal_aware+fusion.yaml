@@ -8,3 +8,7 @@ reads: own
 strategy: seal_aware
 keep_nearest_fraction: 1.0
 fusion_frames: 5
+# The seal rules as seal_aware.yaml sets them (its comments say why).
+seal_body_fraction: 0.5
+seal_edge_pixels: 2.0
+seal_max_approach_tilt: 0.0
