@@ -30,10 +30,16 @@ def pose_model(physics=None, override=None):
 
 
 def draw_pose(seed, physics=None):
-    """{elevation_deg, distance, yaw_deg, look_at} for the scene of `seed`, uniform over
-    the declared spans (look_at: the workspace centre moved by up to look_at_offset in x, y)."""
+    """{elevation_deg, distance, yaw_deg, look_at} for the scene of `seed` (sample_pose on
+    the scene seed's own stream)."""
+    return sample_pose(np.random.default_rng([int(seed), POSE_STREAM]), physics)
+
+
+def sample_pose(rng, physics=None):
+    """{elevation_deg, distance, yaw_deg, look_at} drawn with `rng`, uniform over the declared
+    spans (look_at: the workspace centre moved by up to look_at_offset in x, y). The one rule
+    for a drawn camera: scenes (draw_pose) and detector datasets (bag_sim.dataset) use it."""
     spans = (physics or load_physics())["camera"]
-    rng = np.random.default_rng([int(seed), POSE_STREAM])
     pose = {k: float(rng.uniform(*_span(spans, k))) for k in POSE_KEYS}
     off = float(spans["look_at_offset"])
     dx, dy = rng.uniform(-off, off, 2)

@@ -5,7 +5,12 @@ Layout of DIR:
   annotations/NNNNNN.xml     Pascal VOC, as LabelImg writes it
   labels/NNNNNN.txt          YOLO: "class cx cy w h" normalised to [0,1]
   classes.txt                one class name per line (default: "bag")
-  index.json                 per image: seed, location, bags (size, colour, facing), boxes
+  index.json                 per image: seed, location, camera (view and pose), bags (size,
+                             colour, facing), boxes
+Camera per image: with probability `drawn_fraction` a pose drawn from physics.yaml's camera
+spans by camera_pose.sample_pose (the rule every drawn scene uses), else a near-vertical
+variation of the calibrated pose (near_vertical_pose), on a stream of its own
+([seed, index, camera_pose.POSE_STREAM]), so the scenes do not depend on the fraction.
 Box convention: xmin/ymin = first pixel column/row of the bag, xmax/ymax = last + 1
 (pixel edges), so w = xmax - xmin; VOC and YOLO files describe the same box.
 """
@@ -16,12 +21,16 @@ from xml.sax.saxutils import escape
 import numpy as np
 
 from .camera import Camera, render, d435
+from .camera_pose import POSE_STREAM, optical_pose, sample_pose
 from .config import load_physics, load_extrinsics
 from .geometry import make_T, rot_x, rot_y, rot_z
 from .scene import random_spec, build_scene, LOCATIONS, BAG_COLOURS, WORKSPACE_CENTER
 
 
-def camera_pose(rng, base_T_opt):
+CAMERA_VIEWS = ("near_vertical", "drawn")
+
+
+def near_vertical_pose(rng, base_T_opt):
     """Random variation of the calibrated pose: height 0.45-0.90 m above the table,
     +-10 deg tilt, any yaw, +-8 cm shift (viewpoint diversity for the detector)."""
     R = base_T_opt[:3, :3] @ rot_z(rng.uniform(0, 2 * np.pi)) @ rot_x(np.radians(rng.uniform(-10, 10))) \
@@ -31,6 +40,24 @@ def camera_pose(rng, base_T_opt):
     z_axis = R[:, 2]
     pos = tgt - z_axis * (h / max(-z_axis[2], 0.5))
     return make_T(R, pos)
+
+
+def image_camera(seed, index, rng, base_T_opt, drawn_fraction, physics=None):
+    """(view, base_link -> optical 4x4, pose) of image `index`: `drawn` (camera_pose's spans,
+    pose = its elevation/distance/yaw/look_at) with probability drawn_fraction, else
+    `near_vertical` (near_vertical_pose with the image's scene rng, pose = None)."""
+    if not 0.0 <= drawn_fraction <= 1.0:
+        raise ValueError("drawn_fraction must be in [0, 1], got %r" % drawn_fraction)
+    pose_rng = np.random.default_rng([int(seed), int(index), POSE_STREAM])
+    if pose_rng.uniform() < drawn_fraction:
+        pose = sample_pose(pose_rng, physics)
+        return "drawn", optical_pose(**pose), pose
+    return "near_vertical", near_vertical_pose(rng, base_T_opt), None
+
+
+def elevation_deg(T_base_opt):
+    """Angle of the optical axis above the table plane (90 = straight down)."""
+    return float(np.degrees(np.arcsin(np.clip(-T_base_opt[2, 2], -1.0, 1.0))))
 
 
 def voc_xml(filename, path, width, height, boxes, class_name, folder="images"):
@@ -91,9 +118,12 @@ def image_spec(seed, index, p_empty=0.06):
 
 
 def make_dataset(out, count, seed=0, width=424, height=240, class_name="bag", min_pixels=60,
-                 jpeg_quality=92, progress=True, start=0):
-    """Writes `count` images (indices start..start+count-1). Returns the index list."""
+                 jpeg_quality=92, progress=True, start=0, drawn_fraction=0.0):
+    """Writes `count` images (indices start..start+count-1), a share `drawn_fraction` of them
+    through a drawn camera (image_camera). Returns the index list."""
     import cv2
+    if not 0.0 <= drawn_fraction <= 1.0:
+        raise ValueError("drawn_fraction must be in [0, 1], got %r" % drawn_fraction)
     for sub in ("images", "annotations", "labels"):
         os.makedirs(os.path.join(out, sub), exist_ok=True)
     with open(os.path.join(out, "classes.txt"), "w") as f:
@@ -110,7 +140,7 @@ def make_dataset(out, count, seed=0, width=424, height=240, class_name="bag", mi
         spec, rng = image_spec(seed, i)
         scene = build_scene(spec)
         cam = Camera(**{k: getattr(cam0, k) for k in cam0.__dataclass_fields__ if k != "_dirs"})
-        cam.T_base_opt = camera_pose(rng, ex["T_base_opt"])
+        view, cam.T_base_opt, pose = image_camera(seed, i, rng, ex["T_base_opt"], drawn_fraction, phys)
         fr = render(scene, cam, seed=i, noise=True, physics=phys, depth=False)
         boxes = []
         for b in fr.boxes:
@@ -129,10 +159,11 @@ def make_dataset(out, count, seed=0, width=424, height=240, class_name="bag", mi
             f.write(yolo_txt(boxes, width, height))
         index.append(dict(image=name + ".jpg", seed=int(seed), index=int(i), location=int(spec["location"]),
                           location_name=LOCATIONS[spec["location"]]["name"],
+                          camera=dict(view=view, elevation_deg=elevation_deg(cam.T_base_opt), pose=pose),
                           bags=[dict(size=b["size"], colour=b["colour"], facing=b["facing"]) for b in spec["bags"]],
                           boxes=[{k: b[k] for k in ("xmin", "ymin", "xmax", "ymax", "size", "colour", "facing")}
                                  for b in boxes]))
     with open(os.path.join(out, "index.json" if start == 0 else "index_%06d.json" % start), "w") as f:
         json.dump(dict(seed=int(seed), count=int(count), width=width, height=height, class_name=class_name,
-                       images=index), f, indent=0)
+                       drawn_fraction=float(drawn_fraction), images=index), f, indent=0)
     return index

@@ -1,13 +1,17 @@
+import copy
 import json
 import os
 import xml.etree.ElementTree as ET
 
 import numpy as np
+import pytest
 
 from bag_sim.camera import d435, render
-from bag_sim.dataset import make_dataset, image_spec
+from bag_sim.camera_pose import POSE_STREAM, optical_pose, sample_pose
+from bag_sim.config import load_extrinsics, load_physics
+from bag_sim.dataset import elevation_deg, image_camera, make_dataset, image_spec
 from bag_sim.io import write_pcd, read_pcd, write_frame
-from bag_sim.scene import make_scene, build_scene, BAG_COLOURS
+from bag_sim.scene import make_scene, build_scene, BAG_COLOURS, WORKSPACE_CENTER
 
 
 def test_dataset_voc_and_yolo_agree(tmp_path):
@@ -86,3 +90,58 @@ def test_write_frame_and_spec_rebuild(tmp_path):
     truth = json.load(open(base + ".json"))
     sc2 = build_scene(truth["scene_spec"])
     assert np.array_equal(sc2.V, sc.V) and np.array_equal(sc2.F, sc.F)
+
+
+def _camera_physics(**spans):
+    """physics.yaml with its camera spans replaced by `spans` (the rest as declared)."""
+    phys = copy.deepcopy(load_physics())
+    phys["camera"].update(spans)
+    return phys
+
+
+def test_a_drawn_dataset_camera_is_camera_pose_sample_pose_on_the_images_stream():
+    base = load_extrinsics()["T_base_opt"]
+    for i in range(5):
+        view, T, pose = image_camera(3, i, np.random.default_rng(0), base, 1.0)
+        expected_rng = np.random.default_rng([3, i, POSE_STREAM])
+        expected_rng.uniform()                                   # the drawn-or-not draw
+        assert view == "drawn" and pose == sample_pose(expected_rng)
+        assert np.array_equal(T, optical_pose(**pose))
+
+
+def test_the_dataset_camera_follows_physics_yaml_spans_not_its_own():
+    narrow = _camera_physics(elevation_deg=[55.0, 55.0], distance=[0.7, 0.7], yaw_deg=[200.0, 200.0], look_at_offset=0.0)
+    base = load_extrinsics()["T_base_opt"]
+    for i in range(4):
+        view, T, pose = image_camera(9, i, np.random.default_rng(i), base, 1.0, physics=narrow)
+        assert (pose["elevation_deg"], pose["distance"], pose["yaw_deg"]) == (55.0, 0.7, 200.0)
+        assert elevation_deg(T) == pytest.approx(55.0, abs=1e-9)
+        assert np.linalg.norm(T[:3, 3] - np.array(pose["look_at"])) == pytest.approx(0.7, abs=1e-9)
+        assert pose["look_at"] == pytest.approx([WORKSPACE_CENTER[0], WORKSPACE_CENTER[1], 0.0])
+
+
+def test_drawn_dataset_views_cover_the_declared_spans_and_near_vertical_ones_stay_steep():
+    spans, base = load_physics()["camera"], load_extrinsics()["T_base_opt"]
+    drawn = [image_camera(1, i, np.random.default_rng(i), base, 1.0)[2] for i in range(150)]
+    for key in ("elevation_deg", "distance", "yaw_deg"):
+        values = np.array([p[key] for p in drawn])
+        lo, hi = spans[key]
+        assert values.min() >= lo and values.max() <= hi and values.max() - values.min() > 0.8 * (hi - lo)
+    steep = [elevation_deg(image_camera(1, i, np.random.default_rng(i), base, 0.0)[1]) for i in range(150)]
+    assert min(steep) > 75.0 and min(p["elevation_deg"] for p in drawn) < 55.0
+
+
+def test_the_drawn_fraction_changes_only_the_camera_of_the_drawn_images(tmp_path):
+    mixed = make_dataset(str(tmp_path / "mixed"), 6, seed=21, width=160, height=96, progress=False, drawn_fraction=0.5)
+    plain = make_dataset(str(tmp_path / "plain"), 6, seed=21, width=160, height=96, progress=False)
+    views = [im["camera"]["view"] for im in mixed]
+    assert set(views) == {"drawn", "near_vertical"}
+    assert {im["camera"]["view"] for im in plain} == {"near_vertical"}
+    for m, p in zip(mixed, plain):
+        assert m["bags"] == p["bags"] and m["location"] == p["location"]
+        if m["camera"]["view"] == "near_vertical":
+            assert m["boxes"] == p["boxes"] and m["camera"] == p["camera"]
+        else:
+            assert m["camera"]["pose"]["elevation_deg"] == pytest.approx(m["camera"]["elevation_deg"], abs=1e-9)
+    with pytest.raises(ValueError, match="drawn_fraction"):
+        make_dataset(str(tmp_path / "bad"), 1, seed=21, progress=False, drawn_fraction=1.5)
