@@ -6,7 +6,9 @@ Source images are split 85/15 by image *before* augmentation (augmentation is ap
 on-line to the training split only, so no augmented copy of a validation image is ever
 trained on). Anchors come from IoU k-means on the training boxes. Adam, lr 1e-4 by
 default (the paper), checkpoints every ``--save-every`` epochs, the lowest-validation-loss
-model exported to ``--weights-out``, ``--resume`` continues from the last checkpoint.
+model exported to ``--weights-out``, ``--resume`` continues from the last checkpoint,
+``--init-weights`` starts from an exported model (fine-tuning on new data) instead of a
+random initialisation.
 """
 import argparse
 import json
@@ -97,6 +99,19 @@ def plot_curves(history, path):
     plt.close(fig)
 
 
+def initial_model(path, a, class_names):
+    """The exported model `path` (yolo.load_model_file) to fine-tune, refused unless its
+    width, input size and classes are the run's."""
+    from .yolo import load_model_file
+    blob = load_model_file(path)
+    cfg = blob["config"]
+    if (float(cfg["width"]), int(cfg["input_size"]), list(cfg["class_names"])) != (a.width, a.input_size, class_names):
+        raise SystemExit("--init-weights %s: width %s, input size %s, classes %s do not match the run's %s, %s, %s"
+                         % (path, cfg["width"], cfg["input_size"], cfg["class_names"], a.width, a.input_size,
+                            class_names))
+    return blob
+
+
 def build_parser():
     p = argparse.ArgumentParser(prog="train", description=__doc__.split("\n\n")[0])
     p.add_argument("--data", nargs="+", required=True, help="LabelImg folder(s): the train+validation pool")
@@ -120,6 +135,9 @@ def build_parser():
     p.add_argument("--save-every", type=int, default=50)
     p.add_argument("--eval-every", type=int, default=5, help="validation mAP every N epochs (and the last)")
     p.add_argument("--resume", action="store_true", help="continue from LOG_DIR/last.pt")
+    p.add_argument("--init-weights", default=None,
+                   help="start from this exported model (its network weights and anchors; --width, "
+                        "--input-size and the classes must match it) instead of a random initialisation")
     p.add_argument("--device", default="auto", help="auto, cpu, cuda, cuda:0")
     p.add_argument("--threads", type=int, default=2, help="torch CPU threads")
     p.add_argument("--max-minutes", type=float, default=0, help="stop after this wall time (0 = no limit)")
@@ -153,13 +171,20 @@ def main(argv=None):
         json.dump({"train": [s.name for s in train_s], "val": [s.name for s in val_s]}, f, indent=0)
 
     ckpt_last = os.path.join(a.log_dir, "last.pt")
-    state = None
+    state, init = None, None
+    if a.init_weights and a.resume:
+        raise SystemExit("--init-weights and --resume exclude each other (a resumed run has its own weights)")
     if a.resume:
         if not os.path.isfile(ckpt_last):
             raise SystemExit("--resume: %s does not exist" % ckpt_last)
         state = torch.load(ckpt_last, map_location=device, weights_only=False)
         anchors = np.asarray(state["anchors"], np.float32)
         print("resuming from %s at epoch %d" % (ckpt_last, state["epoch"]))
+    elif a.init_weights:
+        init = initial_model(a.init_weights, a, class_names)
+        anchors = np.asarray(init["config"]["anchors"], np.float32).reshape(-1, 2)
+        write_anchors(a.anchors, anchors)
+        print("initialised from %s (its anchors %s -> %s)" % (a.init_weights, anchors.astype(int).tolist(), a.anchors))
     elif a.keep_anchors:
         anchors = read_anchors(a.anchors)
     else:
@@ -170,6 +195,8 @@ def main(argv=None):
         print("k-means anchors %s (mean IoU %.3f) -> %s" % (anchors.astype(int).tolist(), avg_iou(wh, anchors), a.anchors))
 
     model = TinyYolo(nc, 3, a.width).to(device)
+    if init:
+        model.load_state_dict(init["model"])
     opt = torch.optim.Adam(model.parameters(), lr=a.lr)
     loss_fn = YoloLoss(anchors, nc, a.input_size)
 
