@@ -14,7 +14,7 @@ import numpy as np
 import torch
 
 from .data import read_rgb
-from .metrics import evaluate
+from .metrics import evaluate, recall
 from .train import MODEL_DATA
 from .voc import load_voc_folder
 from .yolo import YOLO
@@ -52,7 +52,9 @@ def main(argv=None):
     ids = [x.class_ids(yolo.class_names) for x in anns]
 
     dets = [yolo.detect_array(im, score_threshold=a.eval_threshold) for im in images]
-    m = evaluate(dets, [(x.boxes, c) for x, c in zip(anns, ids)], len(yolo.class_names))
+    gts = [(x.boxes, c) for x, c in zip(anns, ids)]
+    m = evaluate(dets, gts, len(yolo.class_names))
+    m["recall"] = recall(dets, gts, a.score_threshold)
 
     # The same weights in PyTorch's default NCHW layout, timed image by image in turn with
     # the deployed channels-last one (the machine's load is shared alike).
@@ -85,7 +87,8 @@ def main(argv=None):
            "median_ms": med, "p90_ms": p90, "nchw_median_total_ms": nchw_med,
            "nchw_max_detection_difference_px": same, "test_images": len(images),
            "test_boxes": int(sum(len(x.boxes) for x in anns)),
-           "map50": m["map50"], "map50_95": m["map50_95"]}
+           "map50": m["map50"], "map50_95": m["map50_95"], "recall": m["recall"],
+           "recall_score_threshold": a.score_threshold}
     print("bag_detector_py bench: %d test images (%dx%d) -> input %d, %d thread(s), %s"
           % (len(images), w, h, yolo.input_size, a.threads, a.device))
     print("  median latency  preprocess %.2f ms  network %.2f ms  NMS %.2f ms  total %.2f ms  (p90 total %.2f ms)"
@@ -93,7 +96,8 @@ def main(argv=None):
     print("  NCHW layout, same images in turn: total %.2f ms median (channels-last %.2fx faster); "
           "largest detection difference %s" % (nchw_med, nchw_med / med["total"],
                                                "none" if same == 0 else "%.2g px" % same))
-    print("  test mAP50 %.4f  mAP50-95 %.4f  (%d boxes)" % (m["map50"], m["map50_95"], res["test_boxes"]))
+    print("  test mAP50 %.4f  mAP50-95 %.4f  (%d boxes); recall %.4f (score >= %.2f, IoU >= 0.5)"
+          % (m["map50"], m["map50_95"], res["test_boxes"], m["recall"], a.score_threshold))
     goals = {"map50>=0.95": m["map50"] >= 0.95, "median_total<30ms": med["total"] < 30.0}
     print("  goals: " + ", ".join("%s %s" % (k, "met" if v else "NOT met") for k, v in goals.items()))
     res["goals"] = goals

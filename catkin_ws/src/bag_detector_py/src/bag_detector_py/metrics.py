@@ -60,3 +60,25 @@ def evaluate(detections, ground_truths, num_classes, iou_thresholds=IOU_THRESHOL
     apc = ap[present]
     i50 = int(np.argmin(np.abs(np.asarray(iou_thresholds) - 0.5)))
     return {"map50": float(apc[:, i50].mean()), "map50_95": float(apc.mean()), "ap": ap}
+
+
+def recall(detections, ground_truths, score_threshold, iou_threshold=0.5):
+    """Share of ground-truth boxes found by a detection of the same class scoring at least
+    `score_threshold` with IoU >= `iou_threshold` (each detection matches one box, best score
+    first, as in evaluate). The deployed detector's hit rate: 1 - recall of the bags are missed."""
+    found = total = 0
+    for d, (boxes, cls) in zip(detections, ground_truths):
+        d = np.asarray(d).reshape(-1, 6)
+        d = d[d[:, 4] >= score_threshold]
+        d = d[np.argsort(-d[:, 4], kind="stable")]
+        boxes, cls = np.asarray(boxes).reshape(-1, 4), np.asarray(cls).reshape(-1)
+        total += len(boxes)
+        if not len(boxes):
+            continue
+        used = np.zeros(len(boxes), bool)
+        for row in d:
+            ious = np.where((cls == row[5]) & ~used, iou_matrix(row[None, :4], boxes)[0], -1.0)
+            if ious.max() >= iou_threshold:
+                used[int(np.argmax(ious))] = True
+        found += int(used.sum())
+    return found / total if total else float("nan")

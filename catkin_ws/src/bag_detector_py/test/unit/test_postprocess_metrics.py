@@ -1,7 +1,7 @@
 import numpy as np
 import torch
 
-from bag_detector_py.metrics import average_precision, evaluate, iou_matrix
+from bag_detector_py.metrics import average_precision, evaluate, iou_matrix, recall
 from bag_detector_py.postprocess import decode, filter_detections, nms_numpy, unletterbox
 
 
@@ -61,3 +61,17 @@ def test_map_perfect_and_shifted():
 def test_iou_and_ap_helpers():
     np.testing.assert_allclose(iou_matrix([[0, 0, 10, 10]], [[5, 0, 15, 10]]), [[50 / 150]])
     assert average_precision(np.array([0.5, 1.0]), np.array([1.0, 1.0])) == 1.0
+
+
+def test_recall_counts_boxes_found_above_the_score_threshold():
+    gts = [(np.array([[0, 0, 100, 100], [200, 0, 300, 100.0]]), np.array([0, 0])), (np.array([[0, 0, 50, 50.0]]), np.array([0]))]
+    dets = [np.array([[0, 0, 100, 100, 0.9, 0],        # first box found
+                      [2, 2, 100, 100, 0.8, 0],        # a duplicate of it: finds nothing more
+                      [200, 0, 300, 100, 0.2, 0]]),    # second box, but below 0.3
+            np.array([[0, 0, 50, 90, 0.95, 0]])]      # IoU 0.56 with the third box: found
+    assert recall(dets, gts, 0.3) == 2 / 3
+    assert recall(dets, gts, 0.1) == 1.0
+    assert recall(dets, gts, 0.3, iou_threshold=0.6) == 1 / 3
+    assert recall([np.zeros((0, 6))] * 2, gts, 0.3) == 0.0
+    wrong_class = [np.array([[0, 0, 100, 100, 0.9, 1]]), np.zeros((0, 6))]
+    assert recall(wrong_class, gts, 0.3) == 0.0
