@@ -36,6 +36,16 @@ def test_one_bag_and_no_bag():
     assert y.detect_image(load("no_bag")) == []
 
 
+def test_a_bag_seen_by_an_oblique_drawn_camera():
+    """bag_sim's drawn camera (50.9 deg elevation, camera_pose's spans): one box on the bag."""
+    y = YOLO(os.path.join(MD, "bag_yolo.pt"), score_threshold=0.3, num_threads=1)
+    gt = parse_voc_xml(os.path.join(DATA, "oblique_bag.xml"))
+    d = y.detect_image(load("oblique_bag"))
+    assert len(d) == 1, d
+    iou = iou_matrix([[d[0]["xmin"], d[0]["ymin"], d[0]["xmax"], d[0]["ymax"]]], gt.boxes)[0, 0]
+    assert iou >= 0.7, (d, gt.boxes)
+
+
 def test_channels_last_gives_the_nchw_detections():
     """The deployed channels-last layout (faster CPU kernels) changes no detection."""
     files = (os.path.join(MD, "bag_yolo.pt"), os.path.join(MD, "bag_anchors.txt"), os.path.join(MD, "bag_classes.txt"))

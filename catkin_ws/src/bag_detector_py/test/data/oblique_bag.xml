@@ -1,0 +1,26 @@
+<annotation>
+	<folder>images</folder>
+	<filename>oblique_bag.jpg</filename>
+	<path>oblique_bag.jpg</path>
+	<source>
+		<database>Unknown</database>
+	</source>
+	<size>
+		<width>424</width>
+		<height>240</height>
+		<depth>3</depth>
+	</size>
+	<segmented>0</segmented>
+	<object>
+		<name>bag</name>
+		<pose>Unspecified</pose>
+		<truncated>0</truncated>
+		<difficult>0</difficult>
+		<bndbox>
+			<xmin>189</xmin>
+			<ymin>97</ymin>
+			<xmax>281</xmax>
+			<ymax>147</ymax>
+		</bndbox>
+	</object>
+</annotation>
