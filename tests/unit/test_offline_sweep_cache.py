@@ -61,7 +61,7 @@ def test_only_rows_of_this_format_and_bag_shape_are_reused(tmp_path, fake_unit):
                         {k: v for k, v in cached(legacy).items() if k not in ("format", "bag_shape_model")}])
     trials = [current, old_format, other_shape, legacy]
     rows, verdicts = offline.offline_sweep(SerialEngine(), trials, cache, METHODS, JOBS, tmp_path / "sweeps",
-                                           "test", log=lambda *_: None)
+                                           "test", camera_pose_model="fixed", log=lambda *_: None)
     came_cached = [e["scene_id"] for u in fake_unit for e in u["scenes"] if "perception" in e]
     assert came_cached == [current.scene_id]
     assert [r["perception"] for r in rows] == [{"cached": True}, {"new": True}, {"new": True}, {"new": True}]
@@ -74,13 +74,13 @@ def test_only_rows_of_this_format_and_bag_shape_are_reused(tmp_path, fake_unit):
 def test_a_cache_of_another_camera_pose_model_is_refused(tmp_path, fake_unit):
     trial, = oblique_trials(1)
     cache = tmp_path / "perception.jsonl"
-    write_cache(cache, [cached(trial, camera_pose_model="drawn")])
-    with pytest.raises(ValueError, match=r"camera pose model \['drawn'\], not fixed"):
+    write_cache(cache, [cached(trial, camera_pose_model="fixed")])
+    with pytest.raises(ValueError, match=r"camera pose model \['fixed'\], not drawn"):
         offline.offline_sweep(SerialEngine(), [trial], cache, METHODS, JOBS, tmp_path / "sweeps", "test",
-                              log=lambda *_: None)
+                              log=lambda *_: None)            # physics.yaml's model: drawn
     assert fake_unit == []  # refused before any unit ran
     rows, _ = offline.offline_sweep(SerialEngine(), [trial], cache, METHODS, JOBS, tmp_path / "sweeps", "test",
-                                    camera_pose_model="drawn", log=lambda *_: None)
+                                    camera_pose_model="fixed", log=lambda *_: None)
     assert rows[0]["perception"] == {"cached": True}
 
 

@@ -33,7 +33,8 @@ def tf_chain(transforms, parent="base_link", child="camera_color_optical_frame")
 
 
 def test_physics_yaml_declares_the_pose_model_and_its_spans():
-    assert SPANS["pose_model"] == "fixed" == pose_model()
+    assert SPANS["pose_model"] == "drawn" == pose_model()
+    assert pose_model(override="fixed") == "fixed"
     assert pose_model(override="drawn") == "drawn"
     with pytest.raises(ValueError, match="pose model"):
         pose_model(override="tilted")
