@@ -14,9 +14,15 @@ from bag_sim.config import load_physics
 from bag_sim.scene import build_scene
 
 from .grid import DEV_CALIBRATION_OFFSET, check_purpose, paper_grid, purpose_base, scene_spec
-from .offline import default_grasp_cli, judge_row, perceive_trial
+from .methods import experiment_methods, method_table
+from .offline import BOX_STRATEGY, default_grasp_cli, judge_row, perceive_trial, perception_plan
 
-YG = {"yolo_box": ("yolo_box", 1)}
+
+def box_method():
+    """{method: (perception, 1)} of the method that grasps at the detector's box (the method
+    file whose strategy is the box strategy): the only one detector weights change."""
+    name = next(m.name for m in experiment_methods() if m.strategy == BOX_STRATEGY)
+    return {name: (method_table(experiment_methods())[name][0], 1)}
 
 
 def dev_trials(repeat=1, scenes=None):
@@ -28,6 +34,8 @@ def yolo_box_outcomes(trials, detectors, camera_pose_model, physics=None, cli=No
     """{detector name: [(trial, success, cause), ...]} for `detectors` ({name: YOLO}) on every
     trial, seen by the scene's camera under `camera_pose_model`."""
     model = pose_model(override=camera_pose_model)
+    methods = box_method()
+    (method,), plan = methods, perception_plan(methods)
     physics, cli = physics or load_physics(), cli or default_grasp_cli()
     out = {name: [] for name in detectors}
     for i, trial in enumerate(trials):
@@ -35,9 +43,10 @@ def yolo_box_outcomes(trials, detectors, camera_pose_model, physics=None, cli=No
         cam = scene_camera(scene.spec["seed"], 848, 480, model=model)
         for name, detector in detectors.items():
             with tempfile.TemporaryDirectory(prefix="detector_check_") as tmp:
-                perception = perceive_trial(trial, list(YG), cli, detector, cam, tmp)
+                perception = perceive_trial(trial, plan, cli, detector, cam, tmp)
             row = dict(trial.as_dict(), perception=perception)
-            success, cause, _ = judge_row(row, physics, methods=YG, models=("ring",), cam=cam, scene=scene)["yolo_box"]["ring"]
+            success, cause, _ = judge_row(row, physics, methods=methods, models=("ring",), cam=cam,
+                                          scene=scene)[method]["ring"]
             out[name].append((trial, bool(success), cause))
         if log and (i + 1) % 10 == 0:
             log("%d/%d scenes" % (i + 1, len(trials)))
