@@ -28,7 +28,8 @@ def oblique_trials(n):
 
 def cached(trial, **fields):
     row = dict(trial.as_dict(), scene_id=trial.scene_id, format=offline.CACHE_FORMAT, camera_pose_model="fixed",
-               bag_shape_model=offline.bag_shape_model(), perception={"cached": True})
+               bag_shape_model=offline.bag_shape_model(), render_key=offline.current_render_key(),
+               perception={"z_error": "cached"})
     row.update(fields)
     return row
 
@@ -45,7 +46,8 @@ def fake_unit(monkeypatch):
     def run_unit(unit):
         seen.append(unit)
         perceived = [dict(e, format=offline.CACHE_FORMAT, camera_pose_model=unit["camera_pose_model"],
-                          bag_shape_model=unit["bag_shape_model"], perception={"new": True})
+                          bag_shape_model=unit["bag_shape_model"], perception={"z_error": "new"},
+                          render_key=offline.current_render_key(unit["render"]))
                      for e in unit["scenes"] if "perception" not in e]
         return {"perceived": perceived, "verdicts": [[{}] for _ in unit["scenes"]]}
 
@@ -64,7 +66,7 @@ def test_only_rows_of_this_format_and_bag_shape_are_reused(tmp_path, fake_unit):
                                            "test", log=lambda *_: None)
     came_cached = [e["scene_id"] for u in fake_unit for e in u["scenes"] if "perception" in e]
     assert came_cached == [current.scene_id]
-    assert [r["perception"] for r in rows] == [{"cached": True}, {"new": True}, {"new": True}, {"new": True}]
+    assert [r["perception"] for r in rows] == [{"z_error": x} for x in ("cached", "new", "new", "new")]
     assert len(verdicts) == 4
     assert all(u["camera_pose_model"] == "fixed" and u["bag_shape_model"] == offline.bag_shape_model()
                for u in fake_unit)
@@ -81,7 +83,30 @@ def test_a_cache_of_another_camera_pose_model_is_refused(tmp_path, fake_unit):
     assert fake_unit == []  # refused before any unit ran
     rows, _ = offline.offline_sweep(SerialEngine(), [trial], cache, METHODS, JOBS, tmp_path / "sweeps", "test",
                                     camera_pose_model="drawn", log=lambda *_: None)
-    assert rows[0]["perception"] == {"cached": True}
+    assert rows[0]["perception"] == {"z_error": "cached"}
+
+
+def test_rows_of_another_render_key_or_without_the_strategy_are_perceived_again(tmp_path, fake_unit):
+    current, other_render, no_strategy, no_key = oblique_trials(4)
+    cache = tmp_path / "perception.jsonl"
+    shaped = offline.current_render_key({"bag.fill_shift": 0.05})
+    write_cache(cache, [cached(current), cached(other_render, render_key=shaped),
+                        cached(no_strategy, perception={"ascc": "cached"}),
+                        {k: v for k, v in cached(no_key).items() if k != "render_key"}])
+    trials = [current, other_render, no_strategy, no_key]
+    rows, _ = offline.offline_sweep(SerialEngine(), trials, cache, METHODS, JOBS, tmp_path / "sweeps", "test",
+                                    log=lambda *_: None)
+    assert [r["perception"] for r in rows] == [{"z_error": x} for x in ("cached", "new", "new", "new")]
+    assert all(u["render"] == {} for u in fake_unit)
+    # under that render, the row perceived with it is the one reused, and the unit carries it
+    fake_unit.clear()
+    rows, _ = offline.offline_sweep(SerialEngine(), [other_render, current], cache, METHODS, JOBS,
+                                    tmp_path / "sweeps", "test", log=lambda *_: None,
+                                    render={"bag.fill_shift": 0.05}, strategies=["z_error"])
+    assert [r["perception"] for r in rows] == [{"z_error": "cached"}, {"z_error": "new"}]
+    assert fake_unit and all(u["render"] == {"bag.fill_shift": 0.05} and u["strategies"] == ["z_error"]
+                             for u in fake_unit)
+    assert rows[1]["render_key"] == shaped != offline.current_render_key()
 
 
 def test_a_unit_perceives_and_judges_each_scene_through_its_own_camera(monkeypatch):

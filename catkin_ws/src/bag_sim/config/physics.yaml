@@ -3,6 +3,15 @@
 # `range`: the physically defensible span of an uncertain value (the robustness ensemble draws
 # from it); `free: true`: system identification (make calibrate) may move it, inside its range,
 # on calibration seeds only; the fitted values live in calibration.yaml beside this file.
+# Free: every ranged scalar the primary (ring) judge reads (cup, vacuum, hold, melt, execution,
+# room) and every ranged scalar that shapes the rendered scene (bag, flange, tubing, camera).
+# Not free, each for its reason: ranges that each bag draws its own value from (outline, corners,
+# flanges, ports, fill, tubing length and turn: a population's spread; fill_shift and
+# outline_scale are their calibratable scalars); values that shape nothing rendered or judged
+# (bag.liquid_density, bag.film_modulus: the film-strain check only; d435.color_blur_sigma: the
+# hand-eye targets only); the second and third judges' own sections (lip_model, lip_hold,
+# lip_thermal, dexnet_judge: fitted to the primary judge's table they would stop being
+# independent checks of it); cell_setup (the hand-eye simulation).
 
 bag:
   density_ice: {value: 917.0, unit: kg/m^3, source: "density of ice at 0 degC (CRC Handbook); frozen plasma is mostly water (DESIGN.md physical references)"}
@@ -19,8 +28,13 @@ bag:
   # Body outline, fill, flanges, port layout (and tubing length and turn below): each bag draws
   # its own value uniformly over the declared range (bag.py); `value` is the nominal one.
   shape_model: {value: film, unit: "-", source: "film: body solved from the inextensible film and tubing draped onto the support (film.py, tubing.py); legacy: the earlier profile-exponent body scaled to the volume and a stiff tube in the bag plane, kept so results made with it reproduce"}
-  freeze_expansion: {value: 1.09, range: [1.08, 1.091], unit: "1", source: "ice / liquid volume: water expands 9 % on freezing (1000 / 917 kg/m^3); plasma is ~91 % water, so 1.08-1.09"}
+  freeze_expansion: {value: 1.09, range: [1.08, 1.091], free: true, unit: "1", source: "ice / liquid volume: water expands 9 % on freezing (1000 / 917 kg/m^3); plasma is ~91 % water, so 1.08-1.09"}
   fill_deviation: {value: 0.0, range: [-0.05, 0.05], unit: "1", source: "unit-to-unit fill around the nominal volume; collection standards accept 450 ml +-10 % whole-blood units (AABB Standards); half that span is taken for the paper's two bag sizes"}
+  # Calibratable scalars of the drawn geometry: each bag still draws its outline and fill over the
+  # declared ranges above and below; these move the whole population, as one cell's bags differ
+  # from the nominal ones (make calibrate fits them; the per-bag spreads stay as declared).
+  fill_shift: {value: 0.0, range: [-0.05, 0.05], free: true, unit: "1", source: "mean fill of the paper's bags against the nominal volume, added to each bag's fill_deviation: collection standards accept 450 ml +-10 % units (AABB Standards), so a set of bags may sit anywhere in that window; with the per-bag spread of +-5 % a shift of +-5 % keeps every bag inside +-10 %"}
+  outline_scale: {value: 1.0, range: [1.0, 1.05], free: true, unit: "1", source: "the paper's bags' flat body outline against the nominal one, multiplying each bag's drawn body length and width: the only published outline is 'about 130 x 201 mm' for a 450 ml bag and none for 1000 ml bags (body lengths above); assumed: makes of bag differ by a few per cent, up to +5 % (the 500 ml body up to 137 x 211 mm). Not below 1: a smaller outline cannot hold the fullest bags of the fill range (fill_shift + fill_deviation = +10 %, then the 9 % ice expansion) without stretching the film (film.fit_body refuses them: 0.95 fails for a 500 ml bag at +4 %)"}
   small_body_length: {value: 0.201, range: [0.195, 0.207], unit: m, source: "flat film body (inside the welds) of the 500 ml bag: a full 450 ml bag (450 ml blood + 50-70 ml additive = 500-520 ml) is about 130 x 201 mm (biologyinsights.com, 'How big is a blood bag'); read as the body, since inside 9/24 mm welds a 130 x 201 mm outline holds at most ~450-480 cm^3 without stretching (Robin's bound; this model), less than the bag contains; +-3 %"}
   small_body_width: {value: 0.130, range: [0.126, 0.134], unit: m, source: "same source: about 130 mm wide; +-3 %"}
   big_body_length: {value: 0.253, range: [0.245, 0.261], unit: m, source: "1000 ml bag: no data sheet found; the 450 ml bag's body scaled by (1090/545)^(1/3) = 1.26, the same fill fraction of the inextensible capacity (capacity ~ w^2 l); the earlier 0.26 x 0.16 m outer outline (0.24 x 0.14 m body) holds at most ~950 cm^3 inextensibly; +-3 %"}
@@ -31,7 +45,7 @@ bag:
   port_count: {value: 3, range: [2, 3], unit: "1", source: "collecting tube and one or two outlet ports at the port end (ISO 3826-1 containers): 2-3, drawn 50/50"}
   port_radius: {value: 0.0037, range: [0.0032, 0.0042], unit: m, source: "outlet port tubes ~6.5-8.5 mm outer diameter (spike ports for administration sets, ISO 3826-1)"}
   port_protrusion: {value: 0.017, range: [0.012, 0.022], unit: m, source: "ports stand 12-22 mm out of the port-end seam (blood-bag photographs)"}
-  flat_underside_fraction: {value: 0.75, range: [0.5, 1.0], unit: "1", source: "assumed: share of bags frozen lying on a shelf or plate (flat underside); the rest froze on a yielding support (stacked bags, a rack) with both films curved (DESIGN.md: plate freezers press bags flat, a bag frozen on a shelf has a flat underside; the paper's curved-underside slips)"}
+  flat_underside_fraction: {value: 0.75, range: [0.5, 1.0], free: true, unit: "1", source: "assumed: share of bags frozen lying on a shelf or plate (flat underside); the rest froze on a yielding support (stacked bags, a rack) with both films curved (DESIGN.md: plate freezers press bags flat, a bag frozen on a shelf has a flat underside; the paper's curved-underside slips)"}
   liquid_density: {value: 1025.0, range: [1020.0, 1060.0], unit: kg/m^3, source: "plasma ~1.025 g/cm^3, whole blood ~1.05-1.06 g/cm^3: the head that shaped the film before it froze"}
   film_modulus: {value: 1.4e+7, range: [8.0e+6, 2.0e+7], unit: Pa, source: "tensile modulus of PVC blood-bag film ~14 MPa (Sundera Murthe et al. 2022, measured beside commercial PVC blood bags); only checks the film strain under its tension"}
   inextensible_tolerance: {value: 0.02, unit: "1", source: "each section's film loop equals twice the flat film dimension within 2 %: PVC film under the ~0.5 kPa head of a bag lying flat stretches well under 2 % (strain = tension / (E t))"}
@@ -39,9 +53,9 @@ bag:
 tubing:
   # The tubing left on the bag: a flexible PVC tube that drapes from its port onto the support
   # (tubing.py: a heavy elastic beam clamped at the port, small deflections).
-  outer_diameter: {value: 0.0041, range: [0.0039, 0.0045], unit: m, source: "blood-bag tubing: inner diameter about 3 mm (biologyinsights.com) and a ~0.5 mm PVC wall: ~4.1 mm outer"}
-  inner_diameter: {value: 0.0030, range: [0.0028, 0.0032], unit: m, source: "donor tubing inner diameter about 3 mm (biologyinsights.com)"}
-  modulus: {value: 1.0e+7, range: [6.0e+6, 2.0e+7], unit: Pa, source: "plasticised PVC tubing of Shore 75-85 A: E ~ 7-13 MPa by Gent's Shore-hardness relation; PVC blood-bag compounds ~14 MPa (Sundera Murthe et al. 2022)"}
+  outer_diameter: {value: 0.0041, range: [0.0039, 0.0045], free: true, unit: m, source: "blood-bag tubing: inner diameter about 3 mm (biologyinsights.com) and a ~0.5 mm PVC wall: ~4.1 mm outer"}
+  inner_diameter: {value: 0.0030, range: [0.0028, 0.0032], free: true, unit: m, source: "donor tubing inner diameter about 3 mm (biologyinsights.com)"}
+  modulus: {value: 1.0e+7, range: [6.0e+6, 2.0e+7], free: true, unit: Pa, source: "plasticised PVC tubing of Shore 75-85 A: E ~ 7-13 MPa by Gent's Shore-hardness relation; PVC blood-bag compounds ~14 MPa (Sundera Murthe et al. 2022)"}
   length: {value: 0.20, range: [0.10, 0.30], unit: m, source: "assumed: the tail of tubing left on a processed unit (the donor line is over 1 m long, biologyinsights.com; it is sealed into pilot segments and cut, leaving ~10-30 cm)"}
   turn: {value: 0.0, range: [-1.3, 1.3], unit: rad, source: "assumed: in-plane turn of the lying tube from its coiled set in the package"}
 
@@ -73,6 +87,7 @@ camera:
   pose_model: {value: fixed, unit: "-", source: "fixed: the committed reports were made with it; drawn: the camera pose as a declared uncertainty (bag_sim README, Camera pose)"}
   elevation_deg: {value: [50.0, 90.0], unit: deg, source: "angle of the optical axis above the table plane (90 = straight down). The paper: a D435 'overlooking the workspace' (Fig. 1) that at high tilt sees 'a partial and side view of the bag'. Lower end: below ~50 deg a 30 deg platform tilted away from the camera is seen at > 70 deg incidence, where active stereo returns little depth (d435.slope_dropout_* above); the whole 30 deg tilted big bag stays inside the 87 x 58 deg FOV over the spans (see distance)"}
   distance: {value: [0.60, 0.80], unit: m, source: "from the look-at point along the optical axis. Near end: the whole 30 deg tilted big bag (its free tubing aside), placed anywhere in its +-5 cm jitter, stays inside the 87 x 58 deg FOV at every corner of these spans (test_camera_pose.py; at 0.55 m it does not), and its nearest point (the raised end, ~0.15 m above the table) stays > 1.5 x the D435's minimum depth (195 mm at 848x480, 280 mm at 1280x720: Intel RealSense D400 Series datasheet 337029, Minimum-Z Depth table). Far end: depth RMS ~ z^2 * subpixel / (f * baseline) (d435.subpixel above) is 2.3 mm at 0.8 m, half the 5 mm voxel; a camera stand beside a UR5 bench keeps the camera within ~1 m of the work"}
+  elevation_floor_raise_deg: {value: 0.0, range: [0.0, 15.0], free: true, unit: deg, source: "the calibratable scalar of the elevation span: its lower end is raised by this much (elevation drawn over [50 + raise, 90]). The paper gives no camera height or angle, only a camera 'overlooking the workspace' that at high tilt sees 'a partial and side view of the bag'; 0: the span the depth-incidence limit allows (elevation_deg above); 15: a camera that never stands below 65 deg, still oblique enough for a side view of a 30 deg platform. Has no effect under pose_model fixed"}
   yaw_deg: {value: [90.0, 270.0], unit: deg, source: "horizontal direction the camera looks along, from base_link +x (0 = from the robot's side). The UR5 reaches the workspace from base_link -x; a camera stand there would stand in the arm's path, so the camera looks from beside (90, 270) or beyond (180) the workspace. With elevation 90 the yaw only turns the image"}
   look_at_offset: {value: 0.03, unit: m, source: "the optical axis meets the table within +-3 cm (x and y, uniform) of the workspace centre: a camera aimed by eye at the platform's centre (the bag's own placement jitter is +-5 cm)"}
 
@@ -81,13 +96,13 @@ cup:
   radius: {value: 0.025, unit: m, source: "the paper: retractable rubber cup of 5 cm diameter"}
   rim_samples: {value: 32, unit: "1", source: "SuctionNet-1Billion uses 72 bins at r = 10 mm; 32 at 25 mm keeps ~5 mm between samples (the 5 mm voxel)"}
   interior_rings: {value: 3, unit: "1", source: "rings of samples inside the rim for holes and bumps"}
-  lip_deflection_rest: {value: 0.0015, range: [0.001, 0.0025], unit: m, source: "a soft rubber lip alone (no bellows travel) follows ~1-2.5 mm of rim deviation: Dex-Net 3.0's 10 % spring stretch on a 25 mm cone is 2.5 mm, softer lips reach less without compression"}
+  lip_deflection_rest: {value: 0.0015, range: [0.001, 0.0025], free: true, unit: m, source: "a soft rubber lip alone (no bellows travel) follows ~1-2.5 mm of rim deviation: Dex-Net 3.0's 10 % spring stretch on a 25 mm cone is 2.5 mm, softer lips reach less without compression"}
   lip_conformity_full: {value: 0.005, range: [0.003, 0.008], free: true, unit: m, source: "rim deviation from a plane that the lip follows once the bellows is compressed by bellows_stroke: trade literature (Schmalz/Piab bellows cups) describes bellows cups adapting to curved parts and compensating height differences of ~12 mm over the whole stroke; a third to two thirds of that across one rim is the physically defensible span"}
-  bellows_stroke: {value: 0.010, range: [0.008, 0.014], unit: m, source: "Hudoklin et al., continuous suction cup model configs for 27-35 mm bellows cups: max_deformation 10 mm; the paper pushes 1 cm past the surface"}
-  perimeter_stretch_max: {value: 0.10, range: [0.08, 0.15], unit: "1", source: "Dex-Net 3.0 perimeter spring limit ~10 % (a ratio, so independent of cup size)"}
-  interior_clearance: {value: 0.0125, range: [0.008, 0.015], unit: m, source: "SuctionNet-1Billion: no point inside a 10 mm rim may rise > 5 mm; scaled with the radius at the same rise-to-radius ratio (0.5) to the 25 mm rim: 12.5 mm, about the interior depth of a 50 mm bellows cup"}
+  bellows_stroke: {value: 0.010, range: [0.008, 0.014], free: true, unit: m, source: "Hudoklin et al., continuous suction cup model configs for 27-35 mm bellows cups: max_deformation 10 mm; the paper pushes 1 cm past the surface"}
+  perimeter_stretch_max: {value: 0.10, range: [0.08, 0.15], free: true, unit: "1", source: "Dex-Net 3.0 perimeter spring limit ~10 % (a ratio, so independent of cup size)"}
+  interior_clearance: {value: 0.0125, range: [0.008, 0.015], free: true, unit: m, source: "SuctionNet-1Billion: no point inside a 10 mm rim may rise > 5 mm; scaled with the radius at the same rise-to-radius ratio (0.5) to the 25 mm rim: 12.5 mm, about the interior depth of a 50 mm bellows cup"}
   angle_tolerance_deg: {value: 25.0, range: [15.0, 35.0], free: true, unit: deg, source: "the bellows' tilt limit: the lip tilts with the surface without stretching up to this angle between the cup axis and the rim's best-fit plane; bellows/retractable cups conform to surfaces inclined by ~20-30 deg to their axis (manufacturers' catalogues); the range spans flat to bellows cups"}
-  spring_rate: {value: 600.0, range: [300.0, 1500.0], unit: N/m, source: "spring-loaded level compensator, ~6 N at the paper's 1 cm push (catalogue level compensators give a few N to ~15 N over their stroke)"}
+  spring_rate: {value: 600.0, range: [300.0, 1500.0], free: true, unit: N/m, source: "spring-loaded level compensator, ~6 N at the paper's 1 cm push (catalogue level compensators give a few N to ~15 N over their stroke)"}
 
 lip_model:
   # The second, independent seal model: a continuous lip laid at geodesic distance r on the
@@ -143,16 +158,16 @@ lip_thermal:
 
 flange:
   # The welded seam: two PVC films (2 x 0.4 mm) welded into a strip that is free to bend.
-  sag: {value: 0.003, range: [0.001, 0.005], unit: m, source: "a few-mm-wide, 0.8 mm PVC strip cantilevered from the ice body bends under its own weight and the freezer's stacking by a few mm (blood-bag photographs; the paper's Fig. 1)"}
-  wave_amplitude: {value: 0.0015, range: [0.0005, 0.003], unit: m, source: "waviness of a welded seam strip along its length, order 1-3 mm (photographs of frozen plasma bags)"}
-  wrinkle_amplitude: {value: 0.0006, range: [0.0002, 0.0012], unit: m, source: "short-wavelength wrinkles of the film near the weld, under 1 mm"}
+  sag: {value: 0.003, range: [0.001, 0.005], free: true, unit: m, source: "a few-mm-wide, 0.8 mm PVC strip cantilevered from the ice body bends under its own weight and the freezer's stacking by a few mm (blood-bag photographs; the paper's Fig. 1)"}
+  wave_amplitude: {value: 0.0015, range: [0.0005, 0.003], free: true, unit: m, source: "waviness of a welded seam strip along its length, order 1-3 mm (photographs of frozen plasma bags)"}
+  wrinkle_amplitude: {value: 0.0006, range: [0.0002, 0.0012], free: true, unit: m, source: "short-wavelength wrinkles of the film near the weld, under 1 mm"}
 
 execution:
   # The oracle judges the executed pose, never the commanded one.
   hand_eye_translation_sigma: {value: 0.0012, range: [0.0005, 0.0020], free: true, unit: m, source: "eye-to-hand calibration with a UR-class arm: residual errors of ~1-3 mm at the workspace (Tsai & Lenz 1989; Enebuse et al., IEEE Access 2021 review of hand-eye calibration); sigma per axis, fixed per scene (one calibration per set-up); 1.2 mm per axis ~ 2 mm RMS"}
-  hand_eye_rotation_sigma_deg: {value: 1.0, range: [0.3, 2.0], unit: deg, source: "same sources: rotation residuals 0.5-2 deg; applied to the cup axis per scene"}
+  hand_eye_rotation_sigma_deg: {value: 1.0, range: [0.3, 2.0], free: true, unit: deg, source: "same sources: rotation residuals 0.5-2 deg; applied to the cup axis per scene"}
   robot_repeatability: {value: 0.0001, unit: m, source: "UR5 datasheet: pose repeatability +-0.1 mm (uniform per axis per trial)"}
-  approach_noise_deg: {value: 0.3, range: [0.1, 1.0], unit: deg, source: "per-trial tool-axis error of the executed move (joint resolution and controller tracking of a UR5, an order below the hand-eye error)"}
+  approach_noise_deg: {value: 0.3, range: [0.1, 1.0], free: true, unit: deg, source: "per-trial tool-axis error of the executed move (joint resolution and controller tracking of a UR5, an order below the hand-eye error)"}
 
 cell_setup:
   # How far the cell's nominal geometry (what the hand-eye planner starts from) lies from the
@@ -169,11 +184,11 @@ vacuum:
 
 hold:
   gravity: {value: 9.81, unit: m/s^2, source: "standard gravity"}
-  transport_acceleration: {value: 2.0, range: [1.0, 4.0], unit: m/s^2, source: "peak acceleration of a UR5 pick-and-place move at moderate speed"}
-  friction_cup_frosted_mean: {value: 0.5, range: [0.3, 0.9], unit: "1", source: "a rubber (nitrile/silicone) lip on dry or frosted PVC film below 0 degC: rubber on dry smooth polymers 0.5-1 (Persson, Rubber friction: role of the flash temperature, J. Phys. Cond. Matter 18, 2006; Engineering ToolBox friction tables), rubber on cold ice/frost -5..-30 degC 0.3-0.6 (Roberts & Richardson, Interface study of rubber-ice friction, Wear 67, 1981); a broad declared range"}
-  friction_cup_wet_mean: {value: 0.12, range: [0.05, 0.30], unit: "1", source: "a rubber lip on PVC film under a water film at 0 degC: rubber on melting ice 0.05-0.15 (Roberts & Richardson 1981; tyre-ice literature), up to ~0.3 on wet smooth polymers; a broad declared range"}
+  transport_acceleration: {value: 2.0, range: [1.0, 4.0], free: true, unit: m/s^2, source: "peak acceleration of a UR5 pick-and-place move at moderate speed"}
+  friction_cup_frosted_mean: {value: 0.5, range: [0.3, 0.9], free: true, unit: "1", source: "a rubber (nitrile/silicone) lip on dry or frosted PVC film below 0 degC: rubber on dry smooth polymers 0.5-1 (Persson, Rubber friction: role of the flash temperature, J. Phys. Cond. Matter 18, 2006; Engineering ToolBox friction tables), rubber on cold ice/frost -5..-30 degC 0.3-0.6 (Roberts & Richardson, Interface study of rubber-ice friction, Wear 67, 1981); a broad declared range"}
+  friction_cup_wet_mean: {value: 0.12, range: [0.05, 0.30], free: true, unit: "1", source: "a rubber lip on PVC film under a water film at 0 degC: rubber on melting ice 0.05-0.15 (Roberts & Richardson 1981; tyre-ice literature), up to ~0.3 on wet smooth polymers; a broad declared range"}
   friction_relative_std: {value: 0.2, unit: "1", source: "spread of the friction draw, sigma/mean = 0.2 as in Dex-Net 3.0's friction sampling (mu ~ N(0.5, 0.1))"}
-  friction_bag_support: {value: 0.20, range: [0.10, 0.30], unit: "1", source: "frozen PVC film (frosted, or wet where it has thawed) on wood/laminate; DESIGN.md 0.1-0.3 order"}
+  friction_bag_support: {value: 0.20, range: [0.10, 0.30], free: true, unit: "1", source: "frozen PVC film (frosted, or wet where it has thawed) on wood/laminate; DESIGN.md 0.1-0.3 order"}
   peel_model: {value: "ring_no_tension", unit: "-", source: "the rim ring carries (F_suction - F_pull)/(2 pi r) per length plus M cos(phi)/(pi r^2); it peels when the minimum goes negative: M_max = (F_suction - F_pull) * r / 2"}
 
 melt:
@@ -181,14 +196,14 @@ melt:
   # an ice slab under a PVC film, heated by the room's air (convection, radiation, frost
   # deposition); a water film only once the surface reaches 0 degC.
   ice_density: {value: 917.0, unit: kg/m^3, source: "ice at 0 degC (CRC Handbook of Chemistry and Physics); -30 degC ice is 0.3 % denser"}
-  ice_conductivity: {value: 2.3, range: [1.6, 2.6], unit: W/(m K), source: "ice 2.22 W/mK at 0 degC, 2.4-2.5 at -30 degC (Incropera Table A.3; Slack 1980); frozen plasma/foods with ~10 % solids 1.6-2.2 (ASHRAE Handbook Refrigeration, thermal properties of foods)"}
-  ice_specific_heat: {value: 1950.0, range: [1850.0, 2100.0], unit: J/(kg K), source: "ice 1.88 kJ/kgK at -30 degC, 2.05 at -5 degC (CRC Handbook; Engineering ToolBox); mean over the warming range"}
-  film_thickness: {value: 0.0004, range: [0.0003, 0.0005], unit: m, source: "one PVC film of a blood bag, 0.3-0.5 mm (bag_sim.bag models 0.4 mm films)"}
-  film_density: {value: 1380.0, range: [1200.0, 1450.0], unit: kg/m^3, source: "plasticised PVC film 1.2-1.45 g/cm^3 (polymer handbooks)"}
-  film_specific_heat: {value: 1300.0, range: [1000.0, 1600.0], unit: J/(kg K), source: "PVC 0.9-1.1 kJ/kgK rigid, 1.3-1.6 plasticised (Mark, Physical Properties of Polymers Handbook)"}
-  film_conductivity: {value: 0.16, range: [0.13, 0.19], unit: W/(m K), source: "plasticised PVC 0.13-0.17 W/mK, rigid PVC 0.19 (polymer handbooks, e.g. Mark, Physical Properties of Polymers Handbook)"}
-  convection_coefficient: {value: 6.0, range: [3.0, 10.0], unit: W/(m^2 K), source: "natural convection of room air on a cold horizontal plate: Nu = 0.27 Ra^1/4 (Incropera eq. 9.32, cold surface facing up) gives ~4 W/m^2K for a 0.05 m characteristic length at 50 K; still-air to draughty-room values 3-10 W/m^2K (Incropera Table 1.1: free convection of gases 2-25)"}
-  emissivity: {value: 0.92, range: [0.85, 0.97], unit: "1", source: "PVC, ice and frost in the thermal infrared 0.9-0.97 (Incropera Table A.11; Engineering ToolBox emissivity tables); radiation to room walls at the room temperature, linearised as 4 eps sigma T_m^3"}
+  ice_conductivity: {value: 2.3, range: [1.6, 2.6], free: true, unit: W/(m K), source: "ice 2.22 W/mK at 0 degC, 2.4-2.5 at -30 degC (Incropera Table A.3; Slack 1980); frozen plasma/foods with ~10 % solids 1.6-2.2 (ASHRAE Handbook Refrigeration, thermal properties of foods)"}
+  ice_specific_heat: {value: 1950.0, range: [1850.0, 2100.0], free: true, unit: J/(kg K), source: "ice 1.88 kJ/kgK at -30 degC, 2.05 at -5 degC (CRC Handbook; Engineering ToolBox); mean over the warming range"}
+  film_thickness: {value: 0.0004, range: [0.0003, 0.0005], free: true, unit: m, source: "one PVC film of a blood bag, 0.3-0.5 mm (bag_sim.bag models 0.4 mm films)"}
+  film_density: {value: 1380.0, range: [1200.0, 1450.0], free: true, unit: kg/m^3, source: "plasticised PVC film 1.2-1.45 g/cm^3 (polymer handbooks)"}
+  film_specific_heat: {value: 1300.0, range: [1000.0, 1600.0], free: true, unit: J/(kg K), source: "PVC 0.9-1.1 kJ/kgK rigid, 1.3-1.6 plasticised (Mark, Physical Properties of Polymers Handbook)"}
+  film_conductivity: {value: 0.16, range: [0.13, 0.19], free: true, unit: W/(m K), source: "plasticised PVC 0.13-0.17 W/mK, rigid PVC 0.19 (polymer handbooks, e.g. Mark, Physical Properties of Polymers Handbook)"}
+  convection_coefficient: {value: 6.0, range: [3.0, 10.0], free: true, unit: W/(m^2 K), source: "natural convection of room air on a cold horizontal plate: Nu = 0.27 Ra^1/4 (Incropera eq. 9.32, cold surface facing up) gives ~4 W/m^2K for a 0.05 m characteristic length at 50 K; still-air to draughty-room values 3-10 W/m^2K (Incropera Table 1.1: free convection of gases 2-25)"}
+  emissivity: {value: 0.92, range: [0.85, 0.97], free: true, unit: "1", source: "PVC, ice and frost in the thermal infrared 0.9-0.97 (Incropera Table A.11; Engineering ToolBox emissivity tables); radiation to room walls at the room temperature, linearised as 4 eps sigma T_m^3"}
   stefan_boltzmann: {value: 5.670e-8, unit: W/(m^2 K^4), source: "CODATA"}
   air_density: {value: 1.20, unit: kg/m^3, source: "dry air at 20-22 degC, 1 atm (Incropera Table A.4)"}
   air_specific_heat: {value: 1006.0, unit: J/(kg K), source: "air at 20 degC (Incropera Table A.4)"}
@@ -198,13 +213,13 @@ melt:
   latent_heat_sublimation: {value: 2.834e6, unit: J/kg, source: "sublimation/deposition of ice (CRC Handbook), for frost growing on a surface below the frost point"}
   latent_heat_vaporisation: {value: 2.501e6, unit: J/kg, source: "vaporisation of water at 0 degC (CRC Handbook), for dew condensing on a 0 degC surface"}
   reference_layer: {value: 5.0e-4, unit: m, source: "assumed: a 0.5 mm water film lets the film slide on the ice core (soft, deformable surface, the paper's melting failures)"}
-  reference_hazard: {value: 0.02, range: [0.005, 0.05], unit: 1/s, source: "assumed: a fully loaded seal on a 0.5 mm water film breaks on average after 50 s; the hazard scales with the film and with the seal's load utilisation, and is zero without a film"}
+  reference_hazard: {value: 0.02, range: [0.005, 0.05], free: true, unit: 1/s, source: "assumed: a fully loaded seal on a 0.5 mm water film breaks on average after 50 s; the hazard scales with the film and with the seal's load utilisation, and is zero without a film"}
 
 room:
   # The world the bag is picked in: scene inputs (bag_sim.conditions), read by neither seal model.
   storage_temperature_range: {value: [-40.0, -25.0], unit: degC, source: "frozen plasma is stored at or below -25 degC (EDQM Guide to the preparation, use and quality assurance of blood components, 21st ed.: FFP at < -25 degC for 36 months); blood-bank freezers run at -30 to -40 degC. Drawn uniformly per scene from its seed"}
-  room_temperature: {value: 22.0, range: [18.0, 26.0], unit: degC, source: "an air-conditioned laboratory, 20-24 degC typical (ASHRAE Standard 55 comfort range ~20-26 degC)"}
-  relative_humidity: {value: 0.45, range: [0.30, 0.60], unit: "1", source: "indoor air 30-60 % RH (ASHRAE Standard 62.1 recommends below 65 %; laboratory HVAC 30-60 %); dew point at 22 degC and 45 % is 9.5 degC"}
+  room_temperature: {value: 22.0, range: [18.0, 26.0], free: true, unit: degC, source: "an air-conditioned laboratory, 20-24 degC typical (ASHRAE Standard 55 comfort range ~20-26 degC)"}
+  relative_humidity: {value: 0.45, range: [0.30, 0.60], free: true, unit: "1", source: "indoor air 30-60 % RH (ASHRAE Standard 62.1 recommends below 65 %; laboratory HVAC 30-60 %); dew point at 22 degC and 45 % is 9.5 degC"}
 
 dexnet_judge:
   # The third, independent seal judge (bag_sim.dexnet_judge): Dex-Net 3.0's compliant suction

@@ -4,20 +4,16 @@ Only parameters that physics.yaml marks `free` move, only inside their declared 
 only on dev (calibration) seeds. The objective is the binomial log-likelihood of the
 paper's counts (12 trials per tilt cell, 10 per random cell) under our per-cell success
 rates. Part of the table is held out of the fit and reported as validation: the NE row and
-the random-tilt columns. The search is coordinate-wise over a grid inside each range,
-with common random numbers (every evaluation judges the same cached grasps with the same
-draws), so differences between evaluations come from the parameters alone.
-
-The search is an ask/tell optimizer (`CoordinateSearch`): each `ask` is a batch of candidate
-parameter sets that `fit` evaluates together (scripts/calibrate: one sweep of offline work
-units, every candidate judged in the same task as its scene), `tell` takes their scores.
+the random-tilt columns. Common random numbers: every evaluation judges the same scenes with
+the same draws, so differences between evaluations come from the parameters alone. The
+search itself is calibration_run (a seeded optuna study, study.py).
 """
 import math
 from collections import defaultdict
 
 import numpy as np
 
-from bag_sim.config import with_values
+from bag_sim.config import RENDER_SECTIONS
 
 from .grid import PAPER_METHODS
 from .paper import COLUMNS, TABLE2
@@ -74,79 +70,19 @@ def cell_error_points(cells, held_out):
     return float(np.mean(errs)) if errs else float("nan")
 
 
-class CoordinateSearch:
-    """Coordinate search of the free parameters as ask/tell batches. One batch per coordinate:
-    every grid value of that parameter but the current one, scored together; `tell` then walks
-    them in grid order and keeps a value whenever it raises the best log-likelihood, exactly as
-    trying them one after another would (the grid value nearest the coordinate's start is
-    re-scored from memory when an earlier one moved the parameter, as a one-by-one search
-    re-evaluates it)."""
-
-    def __init__(self, free, start, grid_points=5, sweeps=1):
-        self.free, self.grid_points = list(free), grid_points
-        self.values, self.best = dict(start), None
-        self.history, self._scores = [], {}
-        self._coords = [(s, d) for s in range(sweeps) for d in self.free]
-        self._asked = None
-
-    @staticmethod
-    def _key(values):
-        return tuple(sorted(values.items()))
-
-    def done(self):
-        return self.best is not None and not self._coords
-
-    def ask(self):
-        """The next batch of candidate value sets (empty once the search is over)."""
-        if self.best is None:
-            self._asked = [dict(self.values)]
-        elif self._coords:
-            d = self._coords[0][1]
-            self._asked = [c for c in self._line(d) if self._key(c) not in self._scores]
+def parameter_space(declared, physics, sources=None):
+    """{"render": [Declared], "judge": [Declared], "skipped": {key: reason}, "sources": {key: text}}:
+    the parameters physics.yaml marks free, split into those that shape the rendered scene
+    (bag_sim.config.RENDER_SECTIONS: a trial must re-render and re-perceive) and those only the
+    judge reads. Camera parameters are left out while camera.pose_model is fixed (they change
+    nothing then); every ranged parameter that is not free is listed with physics.yaml's reason."""
+    out = dict(render=[], judge=[], skipped={}, sources=dict(sources or {}))
+    fixed_camera = physics["camera"]["pose_model"] == "fixed"
+    for d in declared.values():
+        if not d.free:
+            out["skipped"][d.key] = "not free (physics.yaml's header says why)"
+        elif d.section == "camera" and fixed_camera:
+            out["skipped"][d.key] = "free, but camera.pose_model is fixed: it changes no scene"
         else:
-            self._asked = []
-        return [dict(c) for c in self._asked]
-
-    def _line(self, d):
-        return [dict(self.values, **{d.key: float(v)}) for v in np.linspace(d.low, d.high, self.grid_points)]
-
-    def tell(self, scores):
-        """scores[i] = (log_likelihood, cells) of the i-th candidate of the last ask."""
-        for c, sc in zip(self._asked, scores):
-            self._scores[self._key(c)] = sc
-        if self.best is None:
-            self._record(self.values)
-            self.best = self._scores[self._key(self.values)]
-            return None
-        sweep, d = self._coords.pop(0)
-        for c in self._line(d):
-            if math.isclose(c[d.key], self.values[d.key]):
-                continue
-            sc = self._record(c)
-            if sc[0] > self.best[0]:
-                self.best, self.values = sc, c
-        return sweep, d
-
-    def _record(self, values):
-        sc = self._scores[self._key(values)]
-        self.history.append(dict(values=dict(values), log_likelihood=sc[0]))
-        return sc
-
-
-def fit(evaluate, physics, declared, grid_points=5, sweeps=1, log=print):
-    """Coordinate search of the free parameters; returns (values, cells, history).
-    evaluate(list of physics sets) -> per set, the cells of cell_rates under it; each batch the
-    search asks for is evaluated in one call (in parallel on a sweep engine)."""
-    free = [d for d in declared.values() if d.free]
-    search = CoordinateSearch(free, {d.key: float(physics[d.section][d.name]) for d in free}, grid_points, sweeps)
-    while not search.done():
-        batch = search.ask()
-        cells = evaluate([with_values(physics, vals, declared) for vals in batch]) if batch else []
-        step = search.tell([(log_likelihood(c, held_out=False), c) for c in cells])
-        if step is None:
-            log("start %s: log-likelihood %.2f" % (search.values, search.best[0]))
-        else:
-            sweep, d = step
-            log("sweep %d, %s = %g: log-likelihood %.2f (%d candidates in parallel)"
-                % (sweep + 1, d.key, search.values[d.key], search.best[0], len(batch)))
-    return search.values, search.best[1], search.history
+            out["render" if d.section in RENDER_SECTIONS else "judge"].append(d)
+    return out

@@ -23,7 +23,7 @@ from bag_msgs.msg import PickCause
 from bag_sim.camera import render
 from bag_sim.camera_pose import pose_model, scene_camera
 from bag_sim.causes import name as cause_name
-from bag_sim.config import load_physics
+from bag_sim.config import load_physics, physics_overrides, render_key
 from bag_sim.io import write_pcd
 from bag_sim.judge import MODELS, SEAL_CAUSES, judge
 from bag_sim.scene import build_scene
@@ -100,15 +100,17 @@ def perceive_trial(trial, strategies, cli, detector, cam, workdir):
     return out
 
 
-def perceive_row(trial, tools, camera_pose_model, shape):
+def perceive_row(trial, tools, camera_pose_model, shape, strategies=None):
     """The perception cache's row of one scene (a Trial's fields, its scene_id, the cache format,
-    the camera pose and bag shape models it was perceived under, perception), seen by the
-    scene's own camera (camera_pose.scene_camera under `camera_pose_model`)."""
+    the camera pose and bag shape models and the render key it was perceived under, perception
+    of `strategies`, default all), seen by the scene's own camera (camera_pose.scene_camera
+    under `camera_pose_model`)."""
     cam = scene_camera(scene_spec(trial)["seed"], 848, 480, model=camera_pose_model)
+    strategies = list(strategies or CLI_ARGS)
     with tempfile.TemporaryDirectory(prefix="offline_") as tmp:
         return dict(trial.as_dict(), scene_id=trial.scene_id, format=CACHE_FORMAT, camera_pose_model=camera_pose_model,
-                    bag_shape_model=shape,
-                    perception=perceive_trial(trial, list(CLI_ARGS), tools.grasp_cli, tools.detector(), cam, tmp))
+                    bag_shape_model=shape, render_key=render_key(load_physics()),
+                    perception=perceive_trial(trial, strategies, tools.grasp_cli, tools.detector(), cam, tmp))
 
 
 class _Tools:
@@ -135,13 +137,21 @@ def run_unit(unit):
     where the scene carries its cached `perception`), built once, and judged through the camera
     that perceived it under every job of unit["judge"] ({"physics", "models"}) for
     unit["methods"]. Returns {"perceived": the new cache rows, "verdicts": per scene, per job,
-    judge_row's {method: {model: [success, cause, attempts]}}}."""
+    judge_row's {method: {model: [success, cause, attempts]}}}. unit["render"] (optional,
+    {"section.name": value}) shapes the scenes (bag_sim physics_overrides) while they are built,
+    perceived and judged; unit["strategies"] (optional) limits what is perceived."""
+    with physics_overrides(unit.get("render")):
+        return _run_unit(unit)
+
+
+def _run_unit(unit):
     tools = _tools()
     perceived, verdicts = [], []
     for entry in unit["scenes"]:
         row = entry
         if "perception" not in entry:
-            row = perceive_row(trial_of(entry), tools, unit["camera_pose_model"], unit["bag_shape_model"])
+            row = perceive_row(trial_of(entry), tools, unit["camera_pose_model"], unit["bag_shape_model"],
+                               unit.get("strategies"))
             perceived.append(row)
         scene = build_scene(scene_spec_of(row))
         cam = row_camera(row, scene.spec)
@@ -153,34 +163,52 @@ def run_unit(unit):
     return {"perceived": perceived, "verdicts": verdicts}
 
 
-def usable_rows(path, camera_pose_model, shape):
-    """{scene_id: row} of the JSONL cache `path` that this code reuses: rows of CACHE_FORMAT
-    and of bag shape model `shape` (others are perceived again; a later row of a scene wins).
-    A cache perceived under another camera pose model is refused."""
-    rows = {r["scene_id"]: r for r in read_cache(path)
-            if r.get("format") == CACHE_FORMAT and r.get("bag_shape_model", "legacy") == shape}
-    other = {row_pose_model(r) for r in rows.values()} - {camera_pose_model}
+def usable_rows(path, camera_pose_model, shape, key=None, strategies=()):
+    """{scene_id: row} of the JSONL cache `path` that this code reuses: rows of CACHE_FORMAT,
+    of bag shape model `shape`, of render key `key` (bag_sim.config.render_key of the physics
+    the scenes are built under; None: current_render_key()) and perceived by every one of
+    `strategies` (others are perceived again; a later row of a scene wins). A cache perceived
+    under another camera pose model is refused."""
+    key = key or current_render_key()
+    rows = [r for r in read_cache(path)
+            if r.get("format") == CACHE_FORMAT and r.get("bag_shape_model", "legacy") == shape]
+    other = {row_pose_model(r) for r in rows} - {camera_pose_model}
     if other:
         raise ValueError("%s holds perception under camera pose model %s, not %s: use another cache"
                          % (path, sorted(other), camera_pose_model))
-    return rows
+    return {r["scene_id"]: r for r in rows
+            if r.get("render_key") == key and set(strategies) <= set(r.get("perception", {}))}
 
 
-def offline_sweep(engine, trials, cache_path, methods, judge_jobs, folder, label, camera_pose_model=None, log=print):
+def current_render_key(render=None):
+    """The render key of the physics scenes are built under here, with `render` applied."""
+    with physics_overrides(render):
+        return render_key(load_physics())
+
+
+def offline_sweep(engine, trials, cache_path, methods, judge_jobs, folder, label, camera_pose_model=None, log=print,
+                  render=None, strategies=None):
     """run_unit over `trials` in chunks on `engine`: (cache rows of the trials, verdicts per
     trial per job), both in trial order. Each scene is perceived by its own camera under
-    `camera_pose_model` (default physics.yaml's), recorded in its row. Scenes in the JSONL cache
-    `cache_path` (usable_rows) are only judged; rows perceived by the units are appended to it
-    here, by this client alone. Chunk results go to `folder`/<hash of methods, jobs and the
-    models of camera pose and bag shape>/, so a rerun resumes."""
+    `camera_pose_model` (default physics.yaml's), recorded in its row, and built under `render`
+    ({"section.name": value} of scene-shaping parameters, bag_sim physics_overrides; None: as
+    physics.yaml and calibration.yaml say); `strategies` (default all) are what a new row
+    perceives. Scenes in the JSONL cache `cache_path` (usable_rows: same render key, every
+    strategy of `methods` perceived) are only judged; rows perceived by the units are appended
+    to it here, by this client alone. Chunk results go to `folder`/<hash of methods, jobs,
+    render and the models of camera pose and bag shape>/, so a rerun resumes."""
     model, shape = pose_model(override=camera_pose_model), bag_shape_model()
     cache_path = Path(cache_path)
     cache_path.parent.mkdir(parents=True, exist_ok=True)
-    cached = usable_rows(cache_path, model, shape)
+    render = {k: float(v) for k, v in (render or {}).items()}
+    needed = sorted({strategy for strategy, _ in methods.values()} | set(strategies or ()))
+    key = current_render_key(render)
+    cached = usable_rows(cache_path, model, shape, key, needed)
     entries = [cached.get(t.scene_id) or dict(t.as_dict(), scene_id=t.scene_id) for t in trials]
     methods = {m: list(v) for m, v in methods.items()}
     size = chunk_size(len(entries))
-    units = [dict(scenes=c, methods=methods, judge=judge_jobs, camera_pose_model=model, bag_shape_model=shape)
+    units = [dict(scenes=c, methods=methods, judge=judge_jobs, camera_pose_model=model, bag_shape_model=shape,
+                  render=render, strategies=list(strategies) if strategies else None)
              for c in chunks(entries, size)]
     ids = [[e["scene_id"] for e in c] for c in chunks(entries, size)]
 
@@ -189,9 +217,10 @@ def offline_sweep(engine, trials, cache_path, methods, judge_jobs, folder, label
             for row in result["perceived"]:
                 f.write(json.dumps(row) + "\n")
 
-    results = run_sweep(engine, run_unit, units, Path(folder) / digest([methods, judge_jobs, model, shape]), label,
+    sweep_id = [methods, judge_jobs, model, shape] + ([render] if render else [])
+    results = run_sweep(engine, run_unit, units, Path(folder) / digest(sweep_id), label,
                         on_result=merge_perception, ids=ids, log=log)
-    rows = usable_rows(cache_path, model, shape)
+    rows = usable_rows(cache_path, model, shape, key, needed)
     verdicts = [v for r in results for v in r["verdicts"]]
     return [rows[t.scene_id] for t in trials], verdicts
 

@@ -181,11 +181,12 @@ def _film_body(seed, size, resolution, physics):
     declared ranges of physics.yaml `bag`."""
     B, D = physics["bag"], _declared()
     rng = np.random.default_rng([int(seed), 7919 if size == "big" else 104729, 2])
-    outline = dict(half_length=_draw(rng, D, "bag.%s_body_length" % size) / 2,
-                   half_width=_draw(rng, D, "bag.%s_body_width" % size) / 2,
+    scale = B["outline_scale"]  # the population's outline against the nominal one (calibratable)
+    outline = dict(half_length=_draw(rng, D, "bag.%s_body_length" % size) * scale / 2,
+                   half_width=_draw(rng, D, "bag.%s_body_width" % size) * scale / 2,
                    exponent=_draw(rng, D, "bag.body_corner_exponent"),
                    flange=_draw(rng, D, "bag.side_flange"), port_flange=_draw(rng, D, "bag.port_flange"))
-    liquid = B["volumes"][size] * (1.0 + _draw(rng, D, "bag.fill_deviation"))
+    liquid = B["volumes"][size] * (1.0 + _draw(rng, D, "bag.fill_deviation") + B["fill_shift"])
     ice = liquid * B["freeze_expansion"]
     shape = "shelf" if rng.uniform() < B["flat_underside_fraction"] else "free"
     g = film.fit_body(shape, outline, ice, resolution)

@@ -43,6 +43,8 @@ def draw_pose(seed, physics=None):
 
 def _span(spans, key):
     lo, hi = (float(v) for v in spans[key])
+    if key == "elevation_deg":  # the span's calibratable scalar: its lower end raised
+        lo += float(spans["elevation_floor_raise_deg"])
     if not lo <= hi:
         raise ValueError("physics.yaml camera.%s: span [%g, %g] is empty" % (key, lo, hi))
     return lo, hi

@@ -1,5 +1,8 @@
 """Loading of the package's YAML configuration (physics.yaml, camera_extrinsics.yaml)."""
+import contextlib
 import copy
+import hashlib
+import json
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,6 +17,13 @@ CONFIG_DIR = Path(os.environ.get("BAG_SIM_CONFIG_DIR", Path(__file__).resolve().
 
 _PHYS_CACHE = {}
 CALIBRATION_FILE = "calibration.yaml"
+# The physics.yaml sections that shape the rendered scene (the bag's film body and flange, its
+# tubing, the camera's pose and the D435's depth model): a change in any of them changes what
+# perception sees; every other section is read only by the judges.
+RENDER_SECTIONS = ("bag", "tubing", "flange", "camera", "d435")
+# {"section.name": value} applied by load_physics on top of everything while physics_overrides
+# is active (a calibration trial's scene-shaping values, in the process that builds the scene).
+_OVERRIDES = {}
 
 
 @dataclass(frozen=True)
@@ -41,8 +51,32 @@ def load_physics(path=None, calibrated=True):
         values, declared = _parse_physics(path)
         if calibrated:
             values = with_values(values, load_calibration(path.parent / CALIBRATION_FILE), declared)
-        _PHYS_CACHE[key] = values
-    return copy.deepcopy(_PHYS_CACHE[key])
+        _PHYS_CACHE[key] = values, declared
+    values, declared = _PHYS_CACHE[key]
+    if _OVERRIDES:
+        return with_values(values, _OVERRIDES, declared)
+    return copy.deepcopy(values)
+
+
+@contextlib.contextmanager
+def physics_overrides(values):
+    """While active, load_physics() (calibrated or not) returns physics with {"section.name":
+    value} applied (each inside its declared range): the scene, its bag and the camera are then
+    built and rendered under them, as a calibration trial of a scene-shaping parameter needs."""
+    global _OVERRIDES
+    saved = _OVERRIDES
+    _OVERRIDES = dict(saved, **{k: float(v) for k, v in dict(values or {}).items()})
+    try:
+        yield
+    finally:
+        _OVERRIDES = saved
+
+
+def render_key(physics):
+    """Short hash of every value of RENDER_SECTIONS in `physics`: two scenes built from the same
+    spec under physics of the same key render the same frames (the perception cache's key)."""
+    shaping = {sec: physics[sec] for sec in RENDER_SECTIONS if sec in physics}
+    return hashlib.sha1(json.dumps(shaping, sort_keys=True, default=str).encode()).hexdigest()[:16]
 
 
 def declared_ranges(path=None):

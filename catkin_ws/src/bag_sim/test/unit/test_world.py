@@ -30,8 +30,15 @@ def centre_grasp(scene):
 
 def test_every_declared_value_lies_in_its_range_and_free_ones_have_ranges():
     declared = declared_ranges()
-    assert {k for k, d in declared.items() if d.free} == {
-        "cup.lip_conformity_full", "cup.angle_tolerance_deg", "execution.hand_eye_translation_sigma"}
+    free = {k for k, d in declared.items() if d.free}
+    # every ranged scalar of the primary judge's sections, and the scene-shaping scalars
+    judge_sections = ("cup", "vacuum", "hold", "melt", "execution", "room")
+    assert {k for k in declared if k.split(".")[0] in judge_sections} <= free
+    assert {"bag.fill_shift", "bag.outline_scale", "bag.flat_underside_fraction", "flange.sag",
+            "camera.elevation_floor_raise_deg"} <= free
+    # never the other judges' own sections, nor a range each bag draws from
+    assert not {k for k in free if k.split(".")[0] in ("lip_model", "lip_hold", "lip_thermal", "dexnet_judge")}
+    assert not free & {"bag.small_body_length", "bag.fill_deviation", "tubing.length", "bag.port_count"}
     for d in declared.values():
         assert d.low < d.high and d.low <= d.value <= d.high
 
@@ -155,3 +162,22 @@ def test_a_push_near_the_curved_end_of_a_small_bag_slips_it_but_not_at_the_centr
         ok[name] = _push_off(scene, bag, p, -n, 6.0, weight, P, 25.0)
     assert ok["centre"][0]
     assert not ok["end"][0] and "slides the bag" in ok["end"][1]
+
+
+def test_scene_shaping_overrides_reach_the_bag_and_its_render_key():
+    from bag_sim.bag import make_bag
+    from bag_sim.config import physics_overrides, render_key
+    nominal = make_bag("small", "red", seed=3)
+    with physics_overrides({"bag.fill_shift": 0.0, "bag.outline_scale": 1.0}):
+        same = make_bag("small", "red", seed=3)
+        key_same = render_key(load_physics())
+    assert np.array_equal(nominal.V, same.V) and key_same == render_key(load_physics())
+    with physics_overrides({"bag.fill_shift": 0.05, "bag.outline_scale": 1.05}):
+        bigger = make_bag("small", "red", seed=3)
+        shaped = render_key(load_physics())
+    assert bigger.extra["liquid_volume"] == pytest.approx(nominal.extra["liquid_volume"] + 0.05 * 5.0e-4)
+    assert bigger.extra["flat_outline"]["half_length"] == pytest.approx(1.05 * nominal.extra["flat_outline"]["half_length"])
+    assert shaped != key_same
+    with physics_overrides({"cup.angle_tolerance_deg": 30.0}):  # a judge parameter shapes nothing
+        assert render_key(load_physics()) == key_same and load_physics()["cup"]["angle_tolerance_deg"] == 30.0
+    assert load_physics()["bag"]["fill_shift"] == 0.0  # the override ends with its block
