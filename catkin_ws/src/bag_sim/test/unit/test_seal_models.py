@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
+from bag_sim.config import load_physics, with_values
 from bag_sim.bag import PART_BODY, PART_SEAM, BagMesh
 from bag_sim.geometry import axis_angle_R, box_mesh
 from bag_sim.judge import judge
@@ -49,7 +50,9 @@ def tilted(deg):
 def test_a_flat_plane_tilted_25_8_deg_seals_without_stretching_the_lip():
     scene = flat_slab_scene()
     top = np.array([0.5, 0.0, 0.03])
-    r = check_grasp(scene, top, tilted(25.8), 0.01, 5.0, rng=0)
+    # a bellows limit above the tilt (inside its declared range; not the calibrated value)
+    P = with_values(load_physics(), {"cup.angle_tolerance_deg": 30.0})
+    r = check_grasp(scene, top, tilted(25.8), 0.01, 5.0, rng=0, physics=P)
     # projected along the axis the rim would stretch 1 / cos(25.8 deg) - 1 = 11 % (limit 10 %)
     assert abs(r.numbers["perimeter_stretch"]) < 1e-3 and r.numbers["rim_deviation"] < 1e-4
     assert r.numbers["rim_tilt_deg"] == pytest.approx(25.8, abs=0.05)
