@@ -1,4 +1,4 @@
-"""Short files and short functions: no core source file over 400 lines and no C++ function
+"""Short files and short functions: no source file over 400 lines and no C++ function
 over 80 lines in any package (the body, between its braces)."""
 import re
 from pathlib import Path
@@ -56,10 +56,15 @@ def test_no_function_is_longer_than_the_limit():
     assert long_functions == []
 
 
-def test_no_controller_file_is_longer_than_the_limit():
-    """ur5_suction_control's ROS wrapper too (src/ros): every source, header and script."""
-    package = SRC / "ur5_suction_control"
-    files = [p for d in ("src", "include", "scripts") for p in (package / d).rglob("*") if p.is_file()]
-    assert any(p.parent.name == "ros" for p in files), "the controller's wrapper sources were not found"
-    long_files = {str(p.relative_to(REPO)): n for p in files if (n := len(p.read_text().splitlines())) > MAX_CORE_FILE_LINES}
+def package_sources():
+    """Every file under each package's src, include and scripts: cores, ROS wrappers, scripts."""
+    return [p for pkg in SRC.iterdir() if pkg.is_dir() for d in ("src", "include", "scripts")
+            for p in (pkg / d).rglob("*") if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".pyc"]
+
+
+def test_no_source_file_is_longer_than_the_limit():
+    """The ROS wrappers (src/ros) and the scripts too, in every package."""
+    files = package_sources()
+    assert any(p.parent.name == "ros" for p in files), "no ROS wrapper sources found"
+    long_files = {str(p.relative_to(REPO)): n for p in files if (n := len(p.read_bytes().splitlines())) > MAX_CORE_FILE_LINES}
     assert long_files == {}

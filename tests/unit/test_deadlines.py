@@ -21,7 +21,7 @@ CPP_FILES = [UR + f for f in ("pick_run.cpp", "pick_sequence.cpp", "sim_backend.
                               "urscript_backend.cpp", "ros/controller_node.cpp", "ros/oracle_client.cpp",
                               "ros/sim_pacing.cpp", "ros/pick_service.cpp", "ros/state_publisher.cpp",
                               "ros/node_params.cpp")]
-PY_FILES = [EXP + f for f in ("session.py", "ros_driver.py", "fault_driver.py")]
+PY_FILES = [EXP + f for f in ("session.py", "ros_driver.py", "strategy_listener.py", "fault_driver.py")]
 CPP_WAIT = re.compile(r"waitFor\w*\(|\.call\(|\bsleep\(|sleep_for\(|wait_for\(|\.wait\(|::recv\(|::poll\(|"
                       r"::connect\(|::send\(|\.join\(|waitForShutdown|lookupTransform\(|^\s*while \(")
 PY_WAIT = re.compile(r"wait_for_service\(|wait_for_message\(|\.wait\(|subprocess\.\w+\(|\.communicate\(|"

@@ -1,6 +1,7 @@
 """A method is one file: a throw-away method written into a copy of the methods folder
 ($BAGPICK_METHODS_DIR) is listed by the experiment, perceived by grasp_cli on its own
-parameters through the offline path, judged, and reported under its label in its place."""
+parameters through the offline path, judged, and reported under its label in its place, and
+the session starts a Grasp nodelet for it."""
 import os
 import shutil
 
@@ -10,6 +11,7 @@ from bag_experiment import offline
 from bag_experiment.grid import purpose_base, quick_grid
 from bag_experiment.methods import experiment_methods, label, method_table, report_order
 from bag_experiment.report import table2_markdown
+from bag_experiment.session import session_commands
 from bag_perception.methods import ENV_VAR, PACKAGE_CONFIG
 from bag_sim.camera_pose import pose_model
 from bag_sim.config import load_physics
@@ -38,6 +40,15 @@ def test_the_new_method_is_listed_in_its_place_with_its_label(methods_folder):
     assert label("normal_error_r20") == "NE20"
     assert [m.name for m in experiment_methods("beyond")][0] == "normal_error_r20"
     assert offline.cli_args("normal_error_r20") == ["--preset", str(methods_folder / "normal_error_r20.yaml")]
+
+
+def test_the_new_method_has_a_grasp_nodelet_of_its_own_in_the_session(methods_folder):
+    perceptions = list(dict.fromkeys(m.perception for m in experiment_methods()))
+    commands = dict(session_commands(perceptions, 1.0))
+    assert "_preset:=normal_error_r20" in commands["grasp_ne20"]
+    assert "_preset:=normal_error" in commands["grasp_ne"]
+    # the nodelets look the name up in the same folder (bag_perception's methodsDirectory)
+    assert os.environ[ENV_VAR] == str(methods_folder)
 
 
 def test_the_new_method_goes_through_the_offline_path_into_the_report(methods_folder):

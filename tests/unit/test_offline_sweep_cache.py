@@ -95,13 +95,13 @@ def test_rows_of_another_render_key_or_without_the_strategy_are_perceived_again(
                         {k: v for k, v in cached(no_key).items() if k != "render_key"}])
     trials = [current, other_render, no_strategy, no_key]
     rows, _ = offline.offline_sweep(SerialEngine(), trials, cache, METHODS, JOBS, tmp_path / "sweeps", "test",
-                                    log=lambda *_: None)
+                                    camera_pose_model="fixed", log=lambda *_: None)
     assert [r["perception"] for r in rows] == [{"z_error": x} for x in ("cached", "new", "new", "new")]
     assert all(u["render"] == {} for u in fake_unit)
     # under that render, the row perceived with it is the one reused, and the unit carries it
     fake_unit.clear()
     rows, _ = offline.offline_sweep(SerialEngine(), [other_render, current], cache, METHODS, JOBS,
-                                    tmp_path / "sweeps", "test", log=lambda *_: None,
+                                    tmp_path / "sweeps", "test", camera_pose_model="fixed", log=lambda *_: None,
                                     render={"bag.fill_shift": 0.05}, perceptions=["z_error"])
     assert [r["perception"] for r in rows] == [{"z_error": "cached"}, {"z_error": "new"}]
     assert fake_unit and all(u["render"] == {"bag.fill_shift": 0.05} and list(u["perceptions"]) == ["z_error"]
@@ -143,7 +143,7 @@ def test_a_cached_row_without_a_perception_asked_for_is_perceived_again(tmp_path
     cache = tmp_path / "perception.jsonl"
     write_cache(cache, [cached(has_it), cached(lacks_it, perception={"normal_error": "cached"})])
     rows, _ = offline.offline_sweep(SerialEngine(), [has_it, lacks_it], cache, METHODS, JOBS, tmp_path / "sweeps",
-                                    "test", log=lambda *_: None)
+                                    "test", camera_pose_model="fixed", log=lambda *_: None)
     came_cached = [e["scene_id"] for u in fake_unit for e in u["scenes"] if "perception" in e]
     assert came_cached == [has_it.scene_id]
     assert [r["perception"] for r in rows] == [{"z_error": "cached"}, {"z_error": "new"}]

@@ -6,7 +6,8 @@ from types import SimpleNamespace
 from bag_msgs.msg import GraspCandidate, GraspCandidates, PickResult
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 
-from bag_experiment.ros_driver import TrialDriver, ranked_grasps
+from bag_experiment.ros_driver import TrialDriver
+from bag_experiment.strategy_listener import ranked_grasps
 
 
 def _candidate(x, tool_q):
@@ -91,7 +92,7 @@ def test_one_attempt_picks_the_grasp_pose():
 
 
 def test_each_independent_model_runs_its_own_seal_feedback_over_the_verdicts():
-    from bag_experiment.ros_driver import independent_outcome
+    from bag_experiment.strategy_listener import independent_outcome
     seal_fail = dict(success=False, sealed=False, cause="off_body", detail="")
     held = dict(success=True, sealed=True, cause="", detail="")
     peel = dict(success=False, sealed=True, cause="peel", detail="")
@@ -112,7 +113,7 @@ def _terms(msg, valid):
 
 def _listener(strategy):
     import threading
-    from bag_experiment.ros_driver import StrategyListener
+    from bag_experiment.strategy_listener import StrategyListener
     listener = StrategyListener.__new__(StrategyListener)
     listener.strategy, listener.node, listener.lock = strategy, "grasp_sa", threading.Lock()
     listener.seal = True
@@ -137,7 +138,7 @@ def test_seal_feedback_retries_only_the_candidates_predicted_to_seal():
 
 
 def test_a_frame_without_a_sealable_patch_fails_with_that_cause_and_no_pick():
-    from bag_experiment.ros_driver import NoSealablePatch
+    from bag_experiment.strategy_listener import NoSealablePatch
     msg = _candidates()
     key = msg.header.stamp.to_nsec()
     listener = _listener("seal_aware")

@@ -5,9 +5,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <future>
+
+#include <cstdlib>
 
 #include <gtest/gtest.h>
 
@@ -45,6 +48,17 @@ TEST(Presets, EveryShippedPresetLoadsAndBuildsAPipelineOfItsStrategy) {
     const bp::PerceptionPipeline pipeline(fromPreset(name));
     EXPECT_EQ(name.rfind(pipeline.strategy(), 0), 0u) << name;
   }
+}
+
+TEST(Presets, TheMethodsFolderIsTheVariablesWhenSetElseTheShippedOne) {
+  ::unsetenv(bp::kMethodsDirVariable);
+  EXPECT_EQ(bp::methodsDirectory("/shipped/config"), "/shipped/config");
+  ::setenv(bp::kMethodsDirVariable, "", 1);
+  EXPECT_EQ(bp::methodsDirectory("/shipped/config"), "/shipped/config");
+  ::setenv(bp::kMethodsDirVariable, "/tmp/my_methods", 1);
+  EXPECT_EQ(bp::methodsDirectory("/shipped/config"), "/tmp/my_methods");
+  EXPECT_EQ(bp::resolvePreset("ne20", bp::defaultPresetDirectory()), "/tmp/my_methods/ne20.yaml");
+  ::unsetenv(bp::kMethodsDirVariable);
 }
 
 TEST(Presets, PaperPresetsKeepThePaperDefaultsAndSealAwareReadsEveryVoxel) {

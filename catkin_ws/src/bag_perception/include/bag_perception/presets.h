@@ -26,7 +26,12 @@ constexpr std::size_t kMaxPresetBytes = 64 * 1024;
 // Keys of a method file that describe the method, not its perception.
 constexpr const char* kMethodMetadataKeys[] = {"label", "group", "order", "seal_attempts", "reads", "perception_of"};
 
-// The presets shipped with the package (its config/ folder).
+// The methods folder: $BAGPICK_METHODS_DIR when set and not empty (the same variable the
+// Python tools read, bag_perception.methods), else `shipped`.
+constexpr const char* kMethodsDirVariable = "BAGPICK_METHODS_DIR";
+std::string methodsDirectory(const std::string& shipped);
+
+// methodsDirectory() of the presets shipped with the package (its config/ folder).
 std::string defaultPresetDirectory();
 
 // A name (no '/' and no .yaml) is looked up as directory/<name>.yaml; anything else is a path.

@@ -1,6 +1,7 @@
 #include "bag_perception/presets.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 
@@ -136,7 +137,12 @@ std::string applyPresetYaml(const std::string& yaml, const std::string& director
 
 }  // namespace
 
-std::string defaultPresetDirectory() { return BAG_PERCEPTION_PRESET_DIR; }
+std::string methodsDirectory(const std::string& shipped) {
+  const char* chosen = std::getenv(kMethodsDirVariable);
+  return chosen != nullptr && *chosen != '\0' ? std::string(chosen) : shipped;
+}
+
+std::string defaultPresetDirectory() { return methodsDirectory(BAG_PERCEPTION_PRESET_DIR); }
 
 std::string resolvePreset(const std::string& name_or_path, const std::string& directory) {
   const bool is_name = name_or_path.find('/') == std::string::npos &&

@@ -26,7 +26,7 @@ bool readNumber(const ros::NodeHandle& nh, const std::string& name, double* valu
 
 }  // namespace
 
-std::string presetDirectory() { return ros::package::getPath("bag_perception") + "/config"; }
+std::string presetDirectory() { return methodsDirectory(ros::package::getPath("bag_perception") + "/config"); }
 
 std::string readParameters(const ros::NodeHandle& nh, const std::vector<ParameterInfo>& list,
                            PipelineConfig* config) {

@@ -18,7 +18,8 @@ namespace bag_perception {
 std::string readParameters(const ros::NodeHandle& nh, const std::vector<ParameterInfo>& list,
                            PipelineConfig* config);
 
-// This package's config/ folder (the presets), wherever the package is.
+// The methods folder (methodsDirectory): $BAGPICK_METHODS_DIR, else this package's config/
+// folder, wherever the package is.
 std::string presetDirectory();
 
 // A parameter that may be absent (value untouched); set, it must be of T's type (an int,
