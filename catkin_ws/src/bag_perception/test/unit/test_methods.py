@@ -24,7 +24,8 @@ def test_the_shipped_methods_in_report_order_with_their_metadata():
     by = {m.name: m for m in methods}
     # perception_of: the same perception keys, read, frames and file as the method it names
     assert by["seal_aware+fusion+feedback"].parameters == by["seal_aware+fusion"].parameters == {
-        "strategy": "seal_aware", "keep_nearest_fraction": 1.0, "fusion_frames": 5}
+        "strategy": "seal_aware", "keep_nearest_fraction": 1.0, "fusion_frames": 5,
+        "seal_body_fraction": 0.5, "seal_edge_pixels": 2.0, "seal_max_approach_tilt": 0.0}
     assert by["seal_aware+fusion+feedback"].perception_path == by["seal_aware+fusion"].path
     assert (by["seal_aware+fusion+feedback"].reads, by["seal_aware+fusion+feedback"].fusion_frames) == ("own", 5)
     assert (by["seal_aware+feedback"].perception, by["seal_aware+feedback"].reads) == ("seal_aware", "shared")
