@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from .calibration import log_likelihood
 from .calibration_report import method_means, predicted_means, write_report
 from .study import optimise
+from .sweep import log_line
 
 
 @dataclass
@@ -56,7 +57,7 @@ def sensitivity(evaluate, render_ps, judge_ps, start):
     return out
 
 
-def run(evaluate, space, start, budget, report_path, header, log=print):
+def run(evaluate, space, start, budget, report_path, header, log=log_line):
     """The whole procedure; returns dict(values, cells, stages, sensitivity, prediction)."""
     render_ps, judge_ps = space["render"], space["judge"]
     sens = sensitivity(evaluate, render_ps, judge_ps, start)

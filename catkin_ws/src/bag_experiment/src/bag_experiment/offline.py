@@ -31,7 +31,7 @@ from .causes import NO_GRASP, NO_SEALABLE_PATCH
 from .grid import scene_spec
 from .methods import experiment_methods, method_table
 from .presets import method_named, scene_parameters
-from .sweep import chunk_size, chunks, digest, run_sweep
+from .sweep import chunk_size, chunks, digest, log_line, run_sweep
 
 # The strategy that reads a detector box (grasp_cli --box, required).
 BOX_STRATEGY = "yolo_box"
@@ -214,7 +214,7 @@ def current_render_key(render=None):
         return render_key(load_physics())
 
 
-def offline_sweep(engine, trials, cache_path, methods, judge_jobs, folder, label, camera_pose_model=None, log=print,
+def offline_sweep(engine, trials, cache_path, methods, judge_jobs, folder, label, camera_pose_model=None, log=log_line,
                   render=None, perceptions=None):
     """run_unit over `trials` in chunks on `engine` for the method table `methods` ({method:
     (perception, seal attempts)}, methods.method_table): (cache rows of the trials, verdicts per

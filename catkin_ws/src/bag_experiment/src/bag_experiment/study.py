@@ -13,6 +13,8 @@ import warnings
 import optuna
 from optuna.distributions import FloatDistribution
 
+from .sweep import log_line
+
 
 class BatchStudy:
     """Maximise a score over `params` (Declared-like: key, low, high) in batches of trials."""
@@ -55,7 +57,7 @@ class BatchStudy:
         self._pending = []
 
 
-def optimise(evaluate, params, start, trials, batch, seed, objective, log=print, label="study"):
+def optimise(evaluate, params, start, trials, batch, seed, objective, log=log_line, label="study"):
     """Runs a BatchStudy of `trials` trials (batches of `batch`): evaluate(list of value sets) ->
     list of payloads (the cells), objective(payload) -> the score maximised. Returns the study
     (its .best = (score, payload, values), .history)."""

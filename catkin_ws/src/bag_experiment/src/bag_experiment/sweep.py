@@ -47,6 +47,12 @@ LOCAL_CLUSTER_CONFIG = {"distributed.admin.tick.interval": "1s", "distributed.wo
                         "distributed.worker.memory.monitor-interval": "1s"}
 
 
+def log_line(text):
+    """A log line written at once (stdout to a file is block-buffered: a line per finished chunk
+    must reach the log while the sweep runs)."""
+    print(text, flush=True)
+
+
 def peak_rss_mib():
     """Peak resident memory of the calling process (Linux ru_maxrss is in KiB)."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
@@ -112,7 +118,7 @@ class SerialEngine:
 class DaskEngine:
     """A distributed client on a new LocalCluster of `workers` processes, or on `scheduler`."""
 
-    def __init__(self, scheduler=None, workers=None, preload=(), log=print):
+    def __init__(self, scheduler=None, workers=None, preload=(), log=log_line):
         import dask
         from dask.distributed import Client, LocalCluster
         self.cluster, self.timeline, self.sweeps = None, [], []
@@ -226,7 +232,7 @@ def add_engine_arguments(ap):
     ap.add_argument("--serial", action="store_true", help="no Dask: every unit in this process, in order")
 
 
-def engine_from_args(a, preload=(), log=print):
+def engine_from_args(a, preload=(), log=log_line):
     if a.serial:
         return SerialEngine()
     return DaskEngine(scheduler=a.scheduler, workers=a.workers, preload=preload, log=log)
@@ -256,7 +262,7 @@ class ChunkStore:
         return json.loads(p.read_text())
 
 
-def run_sweep(engine, fn, units, folder, label, on_result=None, ids=None, log=print, cost=None):
+def run_sweep(engine, fn, units, folder, label, on_result=None, ids=None, log=log_line, cost=None):
     """Results of fn on every unit, in unit order. Units with a chunk file in `folder` are not
     run again (ids[i], default the unit, names unit i's file); the others run in decreasing
     `cost(unit)` (a sortable estimate of its run time; default: in order). `on_result(result)`
