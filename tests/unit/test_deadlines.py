@@ -116,6 +116,10 @@ REVIEWED = [
     (EXP + "fault_driver.py", r"self\.join\(self\.ready_timeout\)", r"ready_timeout=120\.0", "the injector's ready_timeout"),
     (EXP + "fault_driver.py", r"thread\.join\(max\(0\.0, deadline", r"deadline = time\.monotonic\(\) \+ timeout",
      "FaultInjector.join(timeout)"),
+    (EXP + "fault_driver.py", r"while not stop\.wait\(HEALTH_PERIOD\):", r"HEALTH_PERIOD, HEALTH_JOIN_TIMEOUT = 0\.5",
+     "the pick's end (stop.set)"),
+    (EXP + "fault_driver.py", r"watcher\.join\(HEALTH_JOIN_TIMEOUT\)", r"HEALTH_JOIN_TIMEOUT = 0\.5, 15\.0",
+     "HEALTH_JOIN_TIMEOUT: the daemon watcher is left behind"),
 ]
 
 

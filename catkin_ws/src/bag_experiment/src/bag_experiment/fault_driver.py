@@ -19,6 +19,9 @@ from .ros_driver import BoundedProxy, CallTimeout, TrialDriver  # noqa: F401 (Bo
 GRAPH_NODES = {"oracle": "/bag_sim_oracle", "detector": "/bag_detector/bag_detector",
                "perception_manager": "/perception_manager", "controller": "/ur5/controller_node"}
 MANAGER = "perception_manager"
+# s between health checks while a pick runs, and the most the watcher may take to stop after
+# it: one check pings at most every watched node at NodeHealth.timeout (0.5 s) each.
+HEALTH_PERIOD, HEALTH_JOIN_TIMEOUT = 0.5, 15.0
 
 
 def _answers(uri, timeout):
@@ -112,6 +115,24 @@ class FaultTolerantDriver(TrialDriver):
             self._dead |= self.health.down()
         return answers
 
+    def _watching_health(self, pick):
+        """pick() while a thread adds every session entry seen down every HEALTH_PERIOD s: a node
+        killed and restarted while the controller waits for it (up to its oracle deadline) still
+        explains the pick's failure, which a check after the pick alone would miss."""
+        stop = threading.Event()
+
+        def watch():
+            while not stop.wait(HEALTH_PERIOD):
+                self._dead |= self.health.down()
+
+        watcher = threading.Thread(target=watch, daemon=True)
+        watcher.start()
+        try:
+            return pick()
+        finally:
+            stop.set()
+            watcher.join(HEALTH_JOIN_TIMEOUT)
+
     def _failed_row(self, row_base, method, cause, detail):
         return dict(row_base, strategy=method, success=False, cause=cause, oracle_cause=cause, lip_success=False,
                     lip_cause=cause, dexnet_success=False, dexnet_cause=cause, detail=detail, attempts=0)
@@ -129,7 +150,8 @@ class FaultTolerantDriver(TrialDriver):
                                              f"{self.oracle_wait:g} s; no pick"))
             else:
                 try:
-                    rows += super().pick_each(answers, row_base, only=method)
+                    rows += self._watching_health(lambda: super(FaultTolerantDriver, self).pick_each(
+                        answers, row_base, only=method))
                 except rospy.ServiceException as e:  # CallTimeout included
                     rows.append(self._failed_row(row_base, method, PICK_CALL_FAILED, f"{type(e).__name__}: {e}"))
             rows[-1]["t_end_s"] = self.now()
