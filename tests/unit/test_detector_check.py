@@ -10,8 +10,6 @@ from bag_sim.camera import render
 from bag_sim.camera_pose import scene_camera
 from bag_sim.scene import build_scene
 
-pytestmark = pytest.mark.skipif(not os.path.exists(default_grasp_cli()),
-                                reason="grasp_cli not built (make build): %s" % default_grasp_cli())
 
 
 class TruthBox:
@@ -41,6 +39,7 @@ def test_dev_trials_are_ensemble_devs_grid_on_dev_seeds():
 
 @pytest.mark.parametrize("model", ["fixed", "drawn"])
 def test_a_true_box_on_a_flat_bag_succeeds_and_no_box_fails_with_no_grasp(model):
+    assert os.path.exists(default_grasp_cli()), f"{default_grasp_cli()}: build bag_perception first (make build)"
     trial = dev_trials(scenes=1)[0]
     assert trial.tilt_deg == 0 and not trial.random
     out = yolo_box_outcomes([trial], {"truth": TruthBox(trial, model), "blind": Blind()}, model)
