@@ -14,6 +14,7 @@ bag_sim frame replayed as the camera and the fake UR controller as the robot.
 import argparse
 import json
 import math
+import os
 import shutil
 import socket
 import subprocess
@@ -24,13 +25,24 @@ import time
 import unittest
 
 import rosgraph
+import rospkg
 import rospy
 import rostest
+import yaml
 from bag_msgs.msg import PickCause, PickResult
 from bag_msgs.srv import Pick
 from geometry_msgs.msg import PoseStamped
 
-HOME = [2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0]
+
+def config_home():
+    """pick.home_joints of the controller's config (where every pick ends)."""
+    path = os.path.join(rospkg.RosPack().get_path("ur5_suction_control"), "config", "controller.yaml")
+    with open(path) as f:
+        return [float(v) for v in yaml.safe_load(f)["pick"]["home_joints"]]
+
+
+HOME = config_home()
+
 PICK_COMMANDS = ["movej", "movel", "movel", "set_digital_out 0 True", "movel", "movej", "set_digital_out 0 False",
                  "movej"]
 PROTECTIVE_STOP = 3

@@ -86,7 +86,11 @@ pick:
   max_state_age: 0.25          # s, robot state older than this is not planned or moved from; (0, 1]
   place_position: [0.0, -0.55, 0.35]     # m, above the bin centre
   place_quat_xyzw: [1.0, 0.0, 0.0, 0.0]  # tool +z pointing down
-  home_joints: [2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0]  # TCP ~(0.40, 0, 0.40), tool down, elbow up
+  # Home is where the arm waits while the camera takes the next cloud, so no link may stand
+  # between the camera and the bags (tests/unit/test_home_out_of_view.py, over the camera
+  # poses bag_sim draws): over the bin, tool down, elbow up (the place pose with wrist 3 at 0).
+  # A pick ends where it let go of the bag, and the next one starts there.
+  home_joints: [1.371015475755, -1.431832532812, 1.246612206025, -1.385576000008, -1.570796326795, 0.0]  # TCP (0, -0.55, 0.35)
 
 hold:
   # The controller's own hold check of the carry (README: Carry hold check): the vacuum it

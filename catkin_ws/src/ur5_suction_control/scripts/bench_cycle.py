@@ -87,16 +87,27 @@ def main():
     write_report(data, args)
 
 
+def is_move(seg):
+    """False for a resting segment (the arm is already at its goal, e.g. home after a place
+    at the home pose): it moves nothing and has no lower bound to compare with."""
+    knots = np.array(seg["path"], dtype=float)
+    return float(np.abs(knots - knots[0]).max()) > 1e-9
+
+
 def segment_rows(data):
-    """Per segment name: (duration, lower bound) over every planned grasp."""
-    rows = {}
+    """Per segment name: (duration, lower bound) over every planned grasp that moves, and
+    per name how many planned grasps it did not move in."""
+    rows, resting = {}, {}
     for g in data["grasps"]:
         if "segments" not in g:
             continue
         for seg in g["segments"]:
+            if not is_move(seg):
+                resting[seg["name"]] = resting.get(seg["name"], 0) + 1
+                continue
             lb = lower_bound(seg, data["limits"])
             rows.setdefault(seg["name"], []).append((seg["duration"], lb))
-    return rows
+    return rows, resting
 
 
 def fmt_q(values, q):
@@ -107,7 +118,7 @@ def write_report(data, args):
     planned = [g for g in data["grasps"] if "segments" in g]
     ok = [g for g in planned if g["ok"]]
     cycles = [g["cycle"] for g in ok]
-    seg = segment_rows(data)
+    seg, resting = segment_rows(data)
     lim = data["limits"]
     lines = ["# make bench-cycle: pick cycle time and time-optimal lower bounds", "",
              "Written by `make bench-cycle`.", "",
@@ -139,7 +150,10 @@ def write_report(data, args):
         r = [a / lb for a, lb in vals]
         worst = max(worst, max(r))
         lines.append("| %s | %s | %s | %.3f | %.3f |" % (name, fmt_q(d, 50), fmt_q(b, 50), float(np.median(r)), max(r)))
-    lines += ["", "Every segment within %.3fx of its lower bound (goal: 1.2x); retreat runs only after a failed seal." % worst, ""]
+    for name, n in sorted(resting.items()):
+        lines.append("| %s | no move in %d of %d picks (the arm is already there) | | | |" % (name, n, len(planned)))
+    lines += ["", "Every segment that moves within %.3fx of its lower bound (goal: 1.2x); retreat runs only after a "
+              "failed seal." % worst, ""]
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out, "w") as f:
         f.write("\n".join(lines))

@@ -80,20 +80,46 @@ Status PickSequencer::planCartesian(const std::string& name, const JointVector& 
   return finish(name, out);
 }
 
+// The cup is round, so its turn about its own axis is free: the grasp keeps wrist 3 where
+// the arm starts. The perception's yaw about the approach axis is arbitrary, and following it
+// would turn wrist 3 by up to 2 pi on the move to the pre-grasp pose, outlasting every other
+// joint. The TCP lies on wrist 3's axis, so the turn moves neither the contact nor the axis
+// (checked by FK; the grasp is kept as given if not, or if no IK answer exists here).
+Pose PickSequencer::cupTurnedToWrist(const Pose& grasp, const JointVector& from) {
+  Pose pre = grasp;
+  pre.translation() -= cfg_.pick.pregrasp_distance * grasp.linear().col(2);
+  const std::vector<JointVector> sols = ik_.solveAll(pre, from);
+  if (sols.empty()) return grasp;
+  // Nearest in the first five joints: wrist 3's own distance is what the turn removes.
+  const auto arm_distance = [&from](const JointVector& q) { return (q - from).head<5>().squaredNorm(); };
+  JointVector q = *std::min_element(sols.begin(), sols.end(), [&](const JointVector& a, const JointVector& b) {
+    return arm_distance(a) < arm_distance(b);
+  });
+  q[5] = std::clamp(from[5], model_->lower()[5], model_->upper()[5]);
+  const Pose turned = model_->fk(q);
+  constexpr double kTol = 1e-6;  // m, and 1 - cos of the axis change
+  if ((turned.translation() - pre.translation()).norm() > kTol ||
+      turned.linear().col(2).dot(grasp.linear().col(2)) < 1.0 - kTol)
+    return grasp;
+  Pose out = grasp;
+  out.linear() = turned.linear();
+  return out;
+}
+
 Status PickSequencer::plan(const Pose& grasp, const JointVector& q0, PickPlan& p,
                            std::string& step) {
   step = "input";
   if (!grasp.matrix().allFinite() ||
       std::fabs(grasp.linear().determinant() - 1.0) > 1e-6)
     return Status::Fail(Cause::kInvalidInput, "grasp pose is not finite or not a rotation");
-  p.grasp = grasp;
   p.approach = grasp.linear().col(2);
   step = "grasp";
   Status s = checkApproachDirection(p.approach, cfg_.pick.max_approach_tilt);
   if (!s.ok) return s;
-  p.pregrasp = grasp;
+  p.grasp = cupTurnedToWrist(grasp, q0);
+  p.pregrasp = p.grasp;
   p.pregrasp.translation() -= cfg_.pick.pregrasp_distance * p.approach;
-  p.pushed = grasp;
+  p.pushed = p.grasp;
   p.pushed.translation() += cfg_.pick.push_depth * p.approach;
   p.lifted = p.pushed;
   p.lifted.translation() -= (cfg_.pick.push_depth + cfg_.pick.lift_distance) * p.approach;
@@ -121,12 +147,20 @@ Status PickSequencer::plan(const Pose& grasp, const JointVector& q0, PickPlan& p
 }
 
 namespace {
-// The cup is round, so its turn about its own axis (wrist 3) over the bin is free: it is set
-// halfway between the lift's end and home, so that neither the carry nor the return turns
-// the wrist by the whole difference (up to 2 pi) and outlasts the base's swing.
-JointVector wristHalfway(JointVector q, double q6_from, double q6_home, const RobotModel& m) {
-  q[5] = std::clamp(0.5 * (q6_from + q6_home), m.lower()[5], m.upper()[5]);
+// The cup is round, so its turn about its own axis (wrist 3) over the bin is free. Wrist 3
+// takes home's value when that turn fits inside the carry's longest other joint move (so
+// the return need not turn it at all); a longer turn (up to 2 pi) is split halfway between
+// the lift's end and home, so that neither the carry nor the return outlasts the base's swing.
+JointVector placeWrist(JointVector q, const JointVector& from, double q6_home, const RobotModel& m) {
+  const double other = (q - from).head<5>().cwiseAbs().maxCoeff();
+  const double turn = std::fabs(q6_home - from[5]);
+  q[5] = std::clamp(turn <= other ? q6_home : 0.5 * (from[5] + q6_home), m.lower()[5], m.upper()[5]);
   return q;
+}
+
+// Joint travel time proxy: the slowest joint's distance over its velocity limit.
+double travel(const JointVector& a, const JointVector& b, const JointVector& vmax) {
+  return (b - a).cwiseAbs().cwiseQuotient(vmax).maxCoeff();
 }
 }  // namespace
 
@@ -144,7 +178,13 @@ Status PickSequencer::planPlaceAndHome(PickPlan& p, std::string& step) {
     if (!r.ok) return Status::Fail(Cause::kUnreachable, r.detail);
     sols.push_back(r.q);
   }
-  for (JointVector& q : sols) q = wristHalfway(q, from[5], cfg_.pick.home_joints[5], *model_);
+  const JointVector& home = cfg_.pick.home_joints;
+  for (JointVector& q : sols) q = placeWrist(q, from, home[5], *model_);
+  // The IK branch whose carry and return together are shortest first.
+  std::stable_sort(sols.begin(), sols.end(), [&](const JointVector& a, const JointVector& b) {
+    const JointVector& v = cfg_.limits.max_velocity;
+    return travel(from, a, v) + travel(a, home, v) < travel(from, b, v) + travel(b, home, v);
+  });
   Status first;
   std::string first_step;
   for (size_t i = 0; i < sols.size(); ++i) {
@@ -152,7 +192,7 @@ Status PickSequencer::planPlaceAndHome(PickPlan& p, std::string& step) {
     s = planJointMoveTo("place", from, sols[i], p.to_place);
     if (s.ok) {
       step = "home";
-      s = planJointMoveTo("home", sols[i], cfg_.pick.home_joints, p.to_home);
+      s = planJointMoveTo("home", sols[i], home, p.to_home);
       if (s.ok) {
         step = "";
         return s;

@@ -108,7 +108,8 @@ TEST(CarrySamples, LiftIsAlongTheAxisWithinTheTcpLimitAndPlaceFollows) {
     const Eigen::Vector3d a = c[i].acceleration;
     // along the normal, up to the wobble of joint interpolation between the line's IK knots
     EXPECT_LT(std::hypot(a.x(), a.y()), 0.2 * r.cfg.limits.max_tcp_acceleration) << i;
-    EXPECT_LT(c[i].orientation.angularDistance(kToolDown), 1e-6);
+    // the cup points down (its turn about its own axis is the planner's free choice)
+    EXPECT_LT((c[i].orientation * Eigen::Vector3d::UnitZ() - Eigen::Vector3d(0, 0, -1)).norm(), 1e-6);
     peak_lift = std::max(peak_lift, a.norm());
   }
   EXPECT_GT(peak_lift, 0.5 * r.cfg.limits.max_tcp_acceleration);

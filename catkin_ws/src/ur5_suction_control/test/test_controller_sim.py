@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
 """rostest: controller_node on the sim backend with the fake oracle."""
 import math
+import os
 import threading
 import time
 import unittest
 
+import rospkg
 import rospy
 import rostest
+import yaml
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from bag_msgs.msg import PickCause, PickResult
@@ -16,7 +19,16 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Int32
 
 ORACLE_TIMEOUT = 3.0  # the node's ~oracle_timeout in controller_sim.test
-HOME = [2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0]
+
+
+def config_home():
+    """pick.home_joints of the controller's config (where every pick ends)."""
+    path = os.path.join(rospkg.RosPack().get_path("ur5_suction_control"), "config", "controller.yaml")
+    with open(path) as f:
+        return [float(v) for v in yaml.safe_load(f)["pick"]["home_joints"]]
+
+
+HOME = config_home()
 
 
 def pose(frame, x, y, z, q=(1.0, 0.0, 0.0, 0.0)):

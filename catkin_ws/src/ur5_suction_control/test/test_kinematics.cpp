@@ -144,7 +144,7 @@ TEST(Singularity, EachKindIsDetectedWithItsName) {
   auto m = model();
   const SingularityConfig sc = config().singularity;
   JointVector q;
-  q << 2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0;  // home: regular
+  q << 2.8652, -1.7633, 1.4363, -1.2438, -1.5708, 0.0;  // TCP ~(0.40, 0, 0.45), tool down: regular
   EXPECT_TRUE(checkSingularity(*m, q, sc).ok);
   JointVector w = q;
   w[4] = 0.01;  // wrist: q5 ~ 0

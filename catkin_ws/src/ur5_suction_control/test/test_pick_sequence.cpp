@@ -68,23 +68,48 @@ TEST(Pick, SuccessPathEndsHomeWithCupAtTheGraspPoint) {
   for (size_t i = 0; i < r.states.size(); i += 5) ASSERT_TRUE(cc.check(r.states[i].q).ok);
 }
 
-// The round cup's turn over the bin is free: wrist 3 goes halfway between the lift's end
-// and home. A grasp of the committed experiment (cup turned ~90 deg from the place pose's
-// yaw) then turns the wrist by under 0.2 rad on the way to the bin instead of ~pi, and the
-// cup still sits over the bin pointing down.
-TEST(Pick, PlaceSplitsTheWristTurnBetweenCarryAndReturn) {
+// The round cup's turn about its own axis is free. A grasp of the committed experiment, and
+// the same grasp turned 90 deg about its axis, reach the same pre-grasp joints with wrist 3
+// where the arm started (not turned by up to 2 pi); contact and axis stay as given. Over the
+// bin the wrist then already has home's value, so the arm is home when it lets go.
+TEST(Pick, TheCupsTurnIsFreeSoWristThreeStaysWhereTheArmStarts) {
   Rig r;
   const Eigen::Quaterniond grasp_q(0.006256661853981219, 0.7015450349824571, -0.7125816236568968, 0.004779926820458578);
+  const Pose given = makePose(Eigen::Vector3d(0.447, 0.022, 0.056), grasp_q.normalized());
+  Pose turned = given;
+  turned.linear() = given.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const JointVector& home = r.cfg.pick.home_joints;
+  std::vector<JointVector> pre;
+  for (const Pose& g : {given, turned}) {
+    PickPlan p;
+    std::string step;
+    ASSERT_TRUE(r.seq.plan(g, home, p, step).ok) << step;
+    pre.push_back(p.to_pregrasp.q.back());
+    EXPECT_NEAR(pre.back()[5], home[5], 1e-6);
+    EXPECT_LT((p.grasp.translation() - g.translation()).norm(), 1e-12);
+    EXPECT_LT((p.grasp.linear().col(2) - g.linear().col(2)).norm(), 1e-9);
+    EXPECT_NEAR(p.to_place.q.back()[5], home[5], 1e-12);
+    EXPECT_LT((p.to_home.q.back() - p.to_home.q.front()).cwiseAbs().maxCoeff(), 1e-9);  // no return move
+    const Pose at_bin = r.m->fk(p.to_place.q.back());
+    EXPECT_LT((at_bin.translation() - r.cfg.pick.place_position).norm(), 1e-6);
+    EXPECT_LT((at_bin.linear().col(2) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-6);
+  }
+  EXPECT_LT((pre[0] - pre[1]).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// A wrist turn between the lift's end and home longer than the carry's other joint moves is
+// split halfway, so that neither the carry nor the return turns it by the whole difference.
+TEST(Pick, ALongWristTurnIsSplitBetweenCarryAndReturn) {
+  Rig r;
+  JointVector start = r.cfg.pick.home_joints;
+  start[5] += 3.0;  // e.g. left there by an operator's jog
   PickPlan p;
   std::string step;
-  ASSERT_TRUE(r.seq.plan(makePose(Eigen::Vector3d(0.447, 0.022, 0.056), grasp_q.normalized()),
-                         r.cfg.pick.home_joints, p, step).ok) << step;
+  ASSERT_TRUE(r.seq.plan(down(0.5, 0.05, 0.05), start, p, step).ok) << step;
   const double q6_lift = p.lift_line.q.back()[5], q6_home = r.cfg.pick.home_joints[5];
-  const JointVector q_place = p.to_place.q.back();
-  EXPECT_NEAR(q_place[5], 0.5 * (q6_lift + q6_home), 1e-9);
-  EXPECT_LT(std::fabs(q_place[5] - q6_lift), 0.2);
-  EXPECT_LT(std::fabs(q_place[5] - q6_home), 0.2);
-  const Pose at_bin = r.m->fk(q_place);
+  EXPECT_NEAR(q6_lift, start[5], 0.05);
+  EXPECT_NEAR(p.to_place.q.back()[5], 0.5 * (q6_lift + q6_home), 1e-9);
+  const Pose at_bin = r.m->fk(p.to_place.q.back());
   EXPECT_LT((at_bin.translation() - r.cfg.pick.place_position).norm(), 1e-6);
   EXPECT_LT((at_bin.linear().col(2) - Eigen::Vector3d(0, 0, -1)).norm(), 1e-6);
 }
@@ -501,16 +526,15 @@ class StuckValveSim : public ScriptedSim {  // off is acknowledged, the cup keep
 TEST(Release, LeavesTheBinAsSoonAsTheCupReadsReleased) {
   Rig r;
   ASSERT_TRUE(r.pick(down(0.5, 0.05, 0.05)).success);
-  // From vacuum off to the first motion home: the pressure decays from 52 kPa with
-  // tau = 0.05 s and reads below 1 kPa after 0.05 ln(52) = 0.198 s, not the 0.5 s deadline.
+  // From vacuum off to the pick's end (home is the place pose: no move follows): the
+  // pressure decays from 52 kPa with tau = 0.05 s and reads below 1 kPa after
+  // 0.05 ln(52) = 0.198 s, not the 0.5 s deadline.
   std::size_t off = 0;
   for (std::size_t i = 1; i < r.states.size(); ++i)
     if (r.states[i - 1].vacuum_on && !r.states[i].vacuum_on) off = i;
   ASSERT_GT(off, 0u);
-  std::size_t moving = off;
-  while (moving < r.states.size() && r.states[moving].qd.norm() == 0.0) ++moving;
-  ASSERT_LT(moving, r.states.size());
-  const double dwell = r.states[moving].t - r.states[off].t;
+  for (std::size_t i = off; i < r.states.size(); ++i) EXPECT_EQ(r.states[i].qd.norm(), 0.0) << i;
+  const double dwell = r.states.back().t - r.states[off].t;
   EXPECT_GT(dwell, 0.19);
   EXPECT_LT(dwell, 0.25);
 }

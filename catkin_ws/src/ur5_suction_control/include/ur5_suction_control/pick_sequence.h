@@ -97,6 +97,7 @@ class PickSequencer {
  private:
   friend class PickRun;  // the states of one pick execute through exec() and the state gate
   Status planPlaceAndHome(PickPlan& p, std::string& step);
+  Pose cupTurnedToWrist(const Pose& grasp, const JointVector& from);
   Status planJointMove(const std::string& name, const JointVector& from, const Pose& target,
                        Trajectory& out, JointVector& q_end);
   Status planJointMoveTo(const std::string& name, const JointVector& from,

@@ -51,8 +51,10 @@ std::string limitsJson(const TrajectoryLimits& l) {
 }
 
 // The two waits of the executed pick, from the sim's states: seal = vacuum on until the
-// arm moves again (the lift), release = vacuum off until it moves again (home).
+// arm moves again (the lift), release = vacuum off until the cup reads released (below
+// pick.release_pressure, where the controller's release ends; the arm may already be home).
 struct Waits {
+  double release_pressure = 0.0;
   double seal = -1.0, release = -1.0;
   bool vacuum = false;
   double t_switch = -1.0;
@@ -62,8 +64,11 @@ struct Waits {
       vacuum = st.vacuum_on;
       t_switch = st.t;
       pending = vacuum ? &seal : &release;
-    } else if (pending != nullptr && st.qd.norm() > 0.0) {
-      *pending = st.t - t_switch;
+    } else if (pending == &seal && st.qd.norm() > 0.0) {
+      seal = st.t - t_switch;
+      pending = nullptr;
+    } else if (pending == &release && st.pressure < release_pressure) {
+      release = st.t - t_switch;
       pending = nullptr;
     }
   }
@@ -88,6 +93,7 @@ std::string benchGrasp(const std::shared_ptr<RobotModel>& model, const Controlle
   sc.rise_tau = cfg.sim.rise_tau;
   sc.decay_tau = cfg.sim.decay_tau;
   Waits waits;
+  waits.release_pressure = cfg.pick.release_pressure;
   SimBackend sim(
       sc, cfg.pick.home_joints,
       [](const VacuumContext&) {
