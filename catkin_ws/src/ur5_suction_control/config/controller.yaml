@@ -19,8 +19,8 @@ limits:
   # MoveIt, "chosen conservatively" (Universal_Robots_ROS2_Driver, ur_moveit_config/config/
   # joint_limits.yaml). No further margin: it is already a conservative planning value.
   max_joint_acceleration: [5.0, 5.0, 5.0, 5.0, 5.0, 5.0]  # rad/s^2
-  # Jerk: UR publishes none either. 50 rad/s^3 ramps to the acceleration limit in 0.1 s
-  # (12.5 CB3 control periods of 8 ms), a tenth of the 500 rad/s^3 MoveIt's example
+  # Jerk: UR publishes none either. 100 rad/s^3 ramps to the acceleration limit in 0.05 s
+  # (6 CB3 control periods of 8 ms), a fifth of the 500 rad/s^3 MoveIt's example
   # configuration uses for a UR5-sized arm (moveit_resources, panda_moveit_config
   # joint_limits.yaml), so the motion stays smooth on the real controller.
   max_joint_jerk: [100.0, 100.0, 100.0, 100.0, 100.0, 100.0]    # rad/s^3
