@@ -4,7 +4,8 @@
     spring_rate * overtravel along the approach. The bag slides on its support
     (friction_bag_support, the platform's stop strip / stones hold the downhill
     direction) or rocks on its curved underside (moment balance of push and weight about
-    the rolling contact, evaluated on the true mesh) beyond the bellows' remaining tilt
+    the rolling contact, evaluated on the true mesh of body and seams: the tubing bends and
+    is no rocker) beyond the bellows' remaining tilt
     -> push_off.
  2. Hold (vacuum on, lift): suction force = vacuum * sealed area; load = m (g + a) with
     the true mass and centre of mass, a the declared transport_acceleration when no
@@ -23,6 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .bag import PART_TUBE
 from .geometry import axis_angle_R
 from .thermal import SurfaceState
 
@@ -201,8 +203,11 @@ def _push_off(scene, b, p0, a, F_push, W, P, angle_margin_deg):
             np.linalg.norm(T), mu_s, N), nums
     if b.support == "stones":
         return True, "", nums
-    # rocking on the curved underside: rotate about the horizontal axis of the push moment
-    V = scene.objects[b.object_index].V
+    # rocking on the curved underside: rotate about the horizontal axis of the push moment.
+    # The bag rocks on its body and seams; the tubing bends (draped past a platform's edge it
+    # hangs below the support plane, where it would read as the lowest point: no rocker).
+    obj = scene.objects[b.object_index]
+    V = obj.V[np.unique(obj.F[obj.parts != PART_TUBE])]
     sub = V[:: max(1, len(V) // 3000)]
     cz = sub @ n_s
     ci = np.argmin(cz)

@@ -164,6 +164,26 @@ def test_a_push_near_the_curved_end_of_a_small_bag_slips_it_but_not_at_the_centr
     assert not ok["end"][0] and "slides the bag" in ok["end"][1]
 
 
+def test_the_push_rocks_a_bag_on_its_body_not_on_tubing_draped_past_the_platform():
+    # On a 30 deg platform this bag's tubing drapes past the board's edge, below the support
+    # plane: the lowest point along the support normal is tubing, which bends and holds
+    # nothing up. The rocking contact is on the body, so a 7 N push at the body's centre
+    # along the surface normal has a moment arm within the body and does not tip the bag.
+    from bag_sim.bag import PART_TUBE
+    from bag_sim.ring_hold import _push_off
+    P = load_physics()
+    scene = make_scene(3, size="small", tilt_deg=30)
+    bag = scene.bags[0]
+    obj = scene.objects[bag.object_index]
+    n_s = bag.support_normal / np.linalg.norm(bag.support_normal)
+    assert np.argmin(obj.V @ n_s) in set(np.unique(obj.F[obj.parts == PART_TUBE]))
+    p, n = bag_surface_point(scene, 0, body_center_local(bag.mesh))
+    ok, why, nums = _push_off(scene, bag, p, -n, 7.0, bag.mesh.mass * P["hold"]["gravity"], P, 25.0)
+    assert ok, why
+    x0, x1, _, _ = bag.mesh.body_box
+    assert nums["push_moment"] / 7.0 < 0.5 * (x1 - x0)
+
+
 def test_scene_shaping_overrides_reach_the_bag_and_its_render_key():
     from bag_sim.bag import make_bag
     from bag_sim.config import physics_overrides, render_key
