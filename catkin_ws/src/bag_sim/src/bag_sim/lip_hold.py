@@ -6,8 +6,8 @@ state (bag_sim.lip_thermal).
     bag slides when the push's and the weight's share along the support exceed the support
     friction (the platform's stop strip and the stones hold the downhill direction); it
     tips when the centre of pressure of push and weight on the support plane leaves the
-    patch where the bag rests (the bag's own vertices within support_patch_gap of the
-    support) -> push_off.
+    patch where the bag rests (the vertices of its body and seams within support_patch_gap
+    of the support plane) -> push_off.
  2. Hold: the lip's line load, (F_s - F_n) / (2 pi r) + M cos(phi) / (pi r^2), must stay
     positive all round (else peel); the tangential load and the twist must stay within the
     lip's friction on the surface it touches: frosted/dry film or water -> slip. The load is
@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .bag import PART_TUBE
 from .lip_thermal import lip_surface
 
 
@@ -39,6 +40,16 @@ class LipResult:
 
 def lip_fails(cause, detail, bag, numbers, sealed=False, vacuum=0.0, lost=-1.0):
     return LipResult(sealed, float(vacuum), False, cause, detail, float(lost), int(bag), numbers)
+
+
+def support_patch(scene, bag, gap):
+    """Vertices where the bag rests: body and seams within `gap` of the support plane on
+    either side. Tubing bends and props nothing; draped past a platform's edge it hangs far
+    below the plane, where it would widen the patch."""
+    obj = scene.objects[bag.object_index]
+    V = obj.V[np.unique(obj.F[obj.parts != PART_TUBE])]
+    n = bag.support_normal / np.linalg.norm(bag.support_normal)
+    return V[np.abs((V - bag.contact_world) @ n) < gap]
 
 
 def _push(scene, bag, contact, axis, force, h):
@@ -59,9 +70,7 @@ def _push(scene, bag, contact, axis, force, h):
             np.linalg.norm(along), h["friction_bag_support"], pressing), nums
     if bag.support == "stones":
         return True, "", nums
-    V = scene.objects[bag.object_index].V
-    height = (V - bag.contact_world) @ n
-    patch = V[height < h["support_patch_gap"]]
+    patch = support_patch(scene, bag, h["support_patch_gap"])
     e1 = np.cross(n, [1.0, 0, 0] if abs(n[0]) < 0.9 else [0, 1.0, 0])
     e1 /= np.linalg.norm(e1)
     e2 = np.cross(n, e1)

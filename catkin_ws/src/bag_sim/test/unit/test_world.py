@@ -184,6 +184,26 @@ def test_the_push_rocks_a_bag_on_its_body_not_on_tubing_draped_past_the_platform
     assert nums["push_moment"] / 7.0 < 0.5 * (x1 - x0)
 
 
+def test_the_lip_models_support_patch_leaves_out_tubing_hanging_past_the_platform():
+    # The same scene under the lip model: the patch the bag rests on is body and seams on the
+    # board (within 2 mm of its plane), not the tubing hanging below the board's edge.
+    from bag_sim.bag import PART_TUBE
+    from bag_sim.lip_hold import support_patch
+    P = load_physics()
+    scene = make_scene(3, size="small", tilt_deg=30)
+    bag = scene.bags[0]
+    obj = scene.objects[bag.object_index]
+    n_s = bag.support_normal / np.linalg.norm(bag.support_normal)
+    gap = P["lip_hold"]["support_patch_gap"]
+    tube = obj.V[np.unique(obj.F[obj.parts == PART_TUBE])]
+    assert ((tube - bag.contact_world) @ n_s < -0.01).sum() > 100   # tubing hangs past the board
+    patch = support_patch(scene, bag, gap)
+    assert len(patch) > 1000
+    assert np.all(np.abs((patch - bag.contact_world) @ n_s) < gap)
+    tube_set = {tuple(v) for v in np.round(tube, 9)}
+    assert not any(tuple(v) in tube_set for v in np.round(patch, 9))
+
+
 def test_scene_shaping_overrides_reach_the_bag_and_its_render_key():
     from bag_sim.bag import make_bag
     from bag_sim.config import physics_overrides, render_key
