@@ -57,6 +57,40 @@ struct CupPatch {
   const std::vector<int>* reach = nullptr;  // indices within radius + margin (valid in the visit)
 };
 
+// The cup patches of one cloud, contact by contact. The points are sorted into vertical
+// columns half the reach wide (z sorted within a column), so a contact's neighbours are a few
+// contiguous runs; a point is in reach by the same float test as PCL's k-d tree radius
+// search (squared distance summed x, y, z below the squared reach), so the sets are the same.
+class CupPatchFinder {
+ public:
+  // `margin` widens the indices handed over beyond `radius` (suctionnet's rim band).
+  CupPatchFinder(const Cloud::ConstPtr& cloud, double radius, double margin, int min_neighbours,
+                 const Eigen::Vector3f& viewpoint);
+  // Contact q's patch, its `reach` valid until the next call; false where q has
+  // min_neighbours or fewer points (or under 3) within the radius, or is not finite.
+  bool find(int q, CupPatch* patch);
+
+ private:
+  struct GridPoint {
+    float x, y, z;
+    int index;
+  };
+  void gather(const Point& query);
+  int column(float x, float y) const;
+  int columnAxis(float value, float origin, int size) const;
+
+  Cloud::ConstPtr cloud_;
+  int min_neighbours_;
+  Eigen::Vector3f viewpoint_;
+  float sq_reach_ = 0.0f, sq_radius_ = 0.0f;
+  float window_ = 0.0f;  // m: reach plus a slack that no float rounding crosses
+  float cell_ = 1.0f, origin_x_ = 0.0f, origin_y_ = 0.0f;
+  int columns_x_ = 0, columns_y_ = 0;
+  std::vector<int> column_start_;   // columns_x_ * columns_y_ + 1 offsets into points_
+  std::vector<GridPoint> points_;   // finite points by column (x major), z ascending within one
+  std::vector<int> reach_, inside_;
+};
+
 // Every point with more than min_neighbours points within `radius` as a CupPatch, in cloud
 // order; `margin` widens the indices handed over (suctionnet's rim band).
 void forEachCupPatch(const Cloud::ConstPtr& cloud, double radius, double margin, int min_neighbours,

@@ -2,9 +2,9 @@
 // settings' ranges, and SuctionNet's seal and wrench as functions a test can call.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
-#include <pcl/kdtree/kdtree_flann.h>
 
 #include "bag_perception/peer_strategies.h"
 #include "bag_perception/seal/rim.h"
@@ -57,27 +57,110 @@ std::string validate(const PlanarityCentroidConfig& c) {
   return "";
 }
 
+CupPatchFinder::CupPatchFinder(const Cloud::ConstPtr& cloud, double radius, double margin, int min_neighbours,
+                               const Eigen::Vector3f& viewpoint)
+    : cloud_(cloud), min_neighbours_(min_neighbours), viewpoint_(viewpoint) {
+  // The k-d tree's thresholds exactly: PCL squares the double radius, then casts to float.
+  const double reach = radius + margin;
+  sq_reach_ = static_cast<float>(reach * reach);
+  sq_radius_ = static_cast<float>(radius * radius);
+  window_ = static_cast<float>(reach + 1e-4);
+  Eigen::Vector3f low = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+  Eigen::Vector3f high = -low;
+  for (const Point& p : cloud->points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    low = low.cwiseMin(p.getVector3fMap());
+    high = high.cwiseMax(p.getVector3fMap());
+  }
+  if (!(low.x() <= high.x())) return;  // no finite point: no column, every find() false
+  // Half the reach wide, wider where the cloud would need more than 2^20 columns.
+  const float extent = std::max(high.x() - low.x(), high.y() - low.y());
+  cell_ = std::max(static_cast<float>(reach / 2.0), extent / 1024.0f);
+  origin_x_ = low.x();
+  origin_y_ = low.y();
+  columns_x_ = static_cast<int>((high.x() - low.x()) / cell_) + 1;
+  columns_y_ = static_cast<int>((high.y() - low.y()) / cell_) + 1;
+  column_start_.assign(static_cast<std::size_t>(columns_x_) * columns_y_ + 1, 0);
+  std::vector<int> column_of(cloud->size(), -1);
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    const Point& p = cloud->points[i];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    column_of[i] = column(p.x, p.y);
+    ++column_start_[column_of[i] + 1];
+  }
+  for (std::size_t c = 1; c < column_start_.size(); ++c) column_start_[c] += column_start_[c - 1];
+  points_.resize(column_start_.back());
+  std::vector<int> fill(column_start_.begin(), column_start_.end() - 1);
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    if (column_of[i] < 0) continue;
+    const Point& p = cloud->points[i];
+    points_[fill[column_of[i]]++] = GridPoint{p.x, p.y, p.z, static_cast<int>(i)};
+  }
+  for (std::size_t c = 0; c + 1 < column_start_.size(); ++c) {
+    std::sort(points_.begin() + column_start_[c], points_.begin() + column_start_[c + 1],
+              [](const GridPoint& a, const GridPoint& b) { return a.z < b.z; });
+  }
+}
+
+int CupPatchFinder::columnAxis(float value, float origin, int size) const {
+  // Monotone in value, so a window's ends bound the columns of every point inside it.
+  const float cell = std::floor((value - origin) / cell_);
+  return static_cast<int>(std::min(std::max(cell, 0.0f), static_cast<float>(size - 1)));
+}
+
+int CupPatchFinder::column(float x, float y) const {
+  return columnAxis(x, origin_x_, columns_x_) * columns_y_ + columnAxis(y, origin_y_, columns_y_);
+}
+
+void CupPatchFinder::gather(const Point& query) {
+  reach_.clear();
+  inside_.clear();
+  const int x0 = columnAxis(query.x - window_, origin_x_, columns_x_);
+  const int x1 = columnAxis(query.x + window_, origin_x_, columns_x_);
+  const int y0 = columnAxis(query.y - window_, origin_y_, columns_y_);
+  const int y1 = columnAxis(query.y + window_, origin_y_, columns_y_);
+  const auto below = [](const GridPoint& p, float z) { return p.z < z; };
+  for (int cx = x0; cx <= x1; ++cx) {
+    for (int cy = y0; cy <= y1; ++cy) {
+      const int c = cx * columns_y_ + cy;
+      const auto end = points_.begin() + column_start_[c + 1];
+      auto it = std::lower_bound(points_.begin() + column_start_[c], end, query.z - window_, below);
+      for (; it != end && it->z <= query.z + window_; ++it) {
+        // FLANN's L2_Simple in its order: query minus point, squares summed x, y, z in float.
+        float d = query.x - it->x;
+        float sq = d * d;
+        d = query.y - it->y;
+        sq += d * d;
+        d = query.z - it->z;
+        sq += d * d;
+        if (!(sq < sq_reach_)) continue;
+        reach_.push_back(it->index);
+        if (sq <= sq_radius_) inside_.push_back(it->index);
+      }
+    }
+  }
+}
+
+bool CupPatchFinder::find(int q, CupPatch* patch) {
+  const Point& query = cloud_->points[q];
+  if (columns_x_ == 0 || !std::isfinite(query.x) || !std::isfinite(query.y) || !std::isfinite(query.z)) return false;
+  gather(query);
+  if (static_cast<int>(inside_.size()) <= min_neighbours_ || inside_.size() < 3) return false;
+  *patch = CupPatch();
+  patch->index = q;
+  patch->position = query.getVector3fMap();
+  patch->points = static_cast<int>(inside_.size());
+  patch->reach = &reach_;
+  fitPlane(*cloud_, inside_, viewpoint_, patch);
+  return true;
+}
+
 void forEachCupPatch(const Cloud::ConstPtr& cloud, double radius, double margin, int min_neighbours,
                      const Eigen::Vector3f& viewpoint, const std::function<void(const CupPatch&)>& visit) {
-  pcl::KdTreeFLANN<Point> tree(false);  // unsorted results: the patch needs the set, not the order
-  tree.setInputCloud(cloud);
-  std::vector<int> reach, inside;
-  std::vector<float> sq_dist;
-  const float sq_radius = static_cast<float>(radius * radius);
+  CupPatchFinder finder(cloud, radius, margin, min_neighbours, viewpoint);
+  CupPatch patch;
   for (std::size_t q = 0; q < cloud->size(); ++q) {
-    tree.radiusSearch(cloud->points[q], radius + margin, reach, sq_dist);
-    inside.clear();
-    for (std::size_t k = 0; k < reach.size(); ++k) {
-      if (sq_dist[k] <= sq_radius) inside.push_back(reach[k]);
-    }
-    if (static_cast<int>(inside.size()) <= min_neighbours || inside.size() < 3) continue;
-    CupPatch patch;
-    patch.index = static_cast<int>(q);
-    patch.position = cloud->points[q].getVector3fMap();
-    patch.points = static_cast<int>(inside.size());
-    patch.reach = &reach;
-    fitPlane(*cloud, inside, viewpoint, &patch);
-    visit(patch);
+    if (finder.find(static_cast<int>(q), &patch)) visit(patch);
   }
 }
 

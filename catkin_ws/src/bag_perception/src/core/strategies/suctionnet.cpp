@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <functional>
 #include <queue>
+#include <utility>
+#include <vector>
 
 #include "bag_perception/grasp.h"
 #include "bag_perception/stage_timer.h"
@@ -11,10 +13,69 @@ namespace bag_perception {
 
 namespace {
 
+bool lowerWrench(const std::pair<double, int>& a, const std::pair<double, int>& b) {
+  return a.first != b.first ? a.first < b.first : a.second > b.second;
+}
+
 struct Scored {
   GraspCandidate candidate;
   PeerTerms terms;
 };
+
+// (wrench, contact) of every contact whose wrench is above 0; a heap of them, highest
+// wrench on top (ties: the earlier contact).
+std::vector<std::pair<double, int>> contactsByWrench(const Cloud& bag, const BagMassEstimate& mass,
+                                                     const Eigen::Vector3f& up, double r,
+                                                     const SuctionNetConfig& sn) {
+  std::vector<std::pair<double, int>> contacts;
+  contacts.reserve(bag.size());
+  for (std::size_t q = 0; q < bag.size(); ++q) {
+    const double wrench = suctionNetWrench(bag.points[q].getVector3fMap(), mass, up, r, sn);
+    if (wrench > 0.0) contacts.emplace_back(wrench, static_cast<int>(q));
+  }
+  std::make_heap(contacts.begin(), contacts.end(), lowerWrench);
+  return contacts;
+}
+
+// Every contact that can be among the list's max_candidates best (score desc, then cloud
+// order), scored. Contacts are taken by falling wrench: seal <= 1, so a score is at most its
+// wrench rounded to float, and once that is below the list's last score no later contact can
+// enter the list; neither their patch nor their seal is computed. The list is the same as
+// scoring every contact.
+std::vector<Scored> scoreContacts(const Cloud::ConstPtr& bag, const BagMassEstimate& mass, const PlaneModel& table,
+                                  const GraspConfig& config) {
+  const double r = config.scoring.query_radius;
+  const SuctionNetConfig& sn = config.suctionnet;
+  CupPatchFinder patches(bag, r, sn.rim_band, config.scoring.min_neighbours, config.normals.viewpoint);
+  std::vector<std::pair<double, int>> contacts = contactsByWrench(*bag, mass, table.normal, r, sn);
+  std::priority_queue<float, std::vector<float>, std::greater<float>> best;
+  const std::size_t list_size = static_cast<std::size_t>(config.scoring.max_candidates);
+  std::vector<Scored> scored;
+  CupPatch patch;
+  for (auto end = contacts.end(); end != contacts.begin(); --end) {
+    std::pop_heap(contacts.begin(), end, lowerWrench);
+    const double wrench = (end - 1)->first;
+    if (best.size() == list_size && static_cast<float>(wrench) < best.top()) break;
+    if (!patches.find((end - 1)->second, &patch)) continue;
+    const SuctionSeal seal = suctionNetSeal(*bag, *patch.reach, patch.position, patch.normal, r, sn);
+    if (seal.seal <= 0.0) continue;
+    Scored s;
+    s.terms.seal = seal.seal;
+    s.terms.fit = seal.fit;
+    s.terms.deform = seal.deform;
+    s.terms.wrench = wrench;
+    s.candidate.position = patch.position;
+    s.candidate.normal = patch.normal;
+    s.candidate.score = static_cast<float>(s.terms.seal * s.terms.wrench);
+    s.candidate.neighbours = patch.points;
+    s.candidate.index = patch.index;
+    if (s.candidate.score <= 0.0f) continue;
+    scored.push_back(s);
+    best.push(s.candidate.score);
+    if (best.size() > list_size) best.pop();
+  }
+  return scored;
+}
 
 class SuctionNet : public GraspStrategy {
  public:
@@ -26,35 +87,7 @@ class SuctionNet : public GraspStrategy {
     StageTimer timer(&result.timings);
     result.bag_mass = estimateBagMass(*bag, table, config.mass);
     timer.mark("bag_mass");
-    const double r = config.scoring.query_radius;
-    const SuctionNetConfig& sn = config.suctionnet;
-    std::vector<Scored> scored;
-    // The list's max_candidates best scores so far: seal <= 1, so a contact whose wrench is not
-    // above the last of them cannot enter the list (ties go to the earlier point) and its
-    // seal is not computed. The list is the same as scoring every contact.
-    std::priority_queue<float, std::vector<float>, std::greater<float>> best;
-    const std::size_t list_size = static_cast<std::size_t>(config.scoring.max_candidates);
-    forEachCupPatch(bag, r, sn.rim_band, config.scoring.min_neighbours, config.normals.viewpoint,
-                    [&](const CupPatch& patch) {
-                      const double wrench = suctionNetWrench(patch.position, *result.bag_mass, table.normal, r, sn);
-                      if (wrench <= 0.0 || (best.size() == list_size && wrench <= best.top())) return;
-                      const SuctionSeal seal = suctionNetSeal(*bag, *patch.reach, patch.position, patch.normal, r, sn);
-                      if (seal.seal <= 0.0) return;
-                      Scored s;
-                      s.terms.seal = seal.seal;
-                      s.terms.fit = seal.fit;
-                      s.terms.deform = seal.deform;
-                      s.terms.wrench = wrench;
-                      s.candidate.position = patch.position;
-                      s.candidate.normal = patch.normal;
-                      s.candidate.score = static_cast<float>(s.terms.seal * s.terms.wrench);
-                      s.candidate.neighbours = patch.points;
-                      s.candidate.index = patch.index;
-                      if (s.candidate.score <= 0.0f) return;
-                      scored.push_back(s);
-                      best.push(s.candidate.score);
-                      if (best.size() > list_size) best.pop();
-                    });
+    std::vector<Scored> scored = scoreContacts(bag, *result.bag_mass, table, config);
     timer.mark("scoring");
     if (scored.empty()) {
       throw PerceptionError(ErrorCode::kNoCandidate,
