@@ -132,6 +132,7 @@ if(CATKIN_ENABLE_TESTING)
     test/test_fusion.cpp
     test/test_bag_mass.cpp
     test/test_peer_strategies.cpp
+    test/test_peer_equivalence.cpp
     test/test_stream.cpp
     test/test_stamp_pairing.cpp)
   target_link_libraries(test_core bag_perception_bench)
