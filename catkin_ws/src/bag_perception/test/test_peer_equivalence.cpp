@@ -219,6 +219,26 @@ TEST(SuctionNetFastPath, SameListAsScoringEveryContactOnSyntheticBags) {
   }
 }
 
+// A flat plate on the exact lattice, 20 mm high: every inner contact seals 1, and contacts
+// mirrored about the centroid share their wrench, so the list is decided by ties in score
+// (the earlier contact first) right where the wrench ordering stops.
+TEST(SuctionNetFastPath, SameListAsScoringEveryContactOnAFlatPlateOfTies) {
+  auto cloud = bp::Cloud::Ptr(new bp::Cloud);
+  for (int i = -20; i <= 20; ++i) {
+    for (int j = -12; j <= 12; ++j) {
+      bp::Point p;
+      p.x = 0.0025f + i * 0.005f;
+      p.y = 0.0025f + j * 0.005f;
+      p.z = kTableZ - 0.02f;
+      cloud->push_back(p);
+    }
+  }
+  const bp::GraspConfig config = suctionNet();
+  const bp::GraspResult fast = bp::computeCloudGrasps(cloud, cameraTable(), config);
+  expectSameList(fast, referenceSuctionNet(cloud, cameraTable(), config));
+  EXPECT_NEAR(fast.candidates.front().score, 1.0f, 1e-5f);
+}
+
 TEST(SuctionNetFastPath, SameListAsScoringEveryContactOnRealCaptures) {
   const char* env = std::getenv("BAGPICK_REAL_DATA");
   const std::string dir = env != nullptr && *env != '\0' ? env : BAGPICK_DEFAULT_REAL_DATA;
