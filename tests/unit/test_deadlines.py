@@ -21,7 +21,7 @@ CPP_FILES = [UR + f for f in ("pick_run.cpp", "pick_sequence.cpp", "sim_backend.
                               "urscript_backend.cpp", "ros/controller_node.cpp", "ros/oracle_client.cpp",
                               "ros/sim_pacing.cpp", "ros/pick_service.cpp", "ros/state_publisher.cpp",
                               "ros/node_params.cpp")]
-PY_FILES = [EXP + f for f in ("session.py", "ros_driver.py", "strategy_listener.py", "fault_driver.py")]
+PY_FILES = [EXP + f for f in ("session.py", "ros_driver.py", "strategy_listener.py", "fault_driver.py", "multibag.py")]
 CPP_WAIT = re.compile(r"waitFor\w*\(|\.call\(|\bsleep\(|sleep_for\(|wait_for\(|\.wait\(|::recv\(|::poll\(|"
                       r"::connect\(|::send\(|\.join\(|waitForShutdown|lookupTransform\(|^\s*while \(")
 PY_WAIT = re.compile(r"wait_for_service\(|wait_for_message\(|\.wait\(|subprocess\.\w+\(|\.communicate\(|"
@@ -104,7 +104,8 @@ REVIEWED = [
      "wait_for_oracle_scene: RuntimeError"),
     (EXP + "ros_driver.py", r"while time\.monotonic\(\) < deadline and not rospy\.is_shutdown\(\):",
      r"deadline = time\.monotonic\(\) \+ (timeout|self\.pose_timeout)",
-     "wait_for_subscribers: False; collect_poses: None (no_grasp)"),
+     "wait_for_subscribers: False; collect_poses: None (no_grasp); wait_answered: False (the next view "
+     "goes frame_gap s after its render)"),
     (EXP + "ros_driver.py", r"while any\(p\.get_num_connections\(\) == 0", r"does not subscribe to its exclusion topics",
      "RuntimeError after 10 s"),
     (EXP + "ros_driver.py", r"rospy\.wait_for_service\((pick|oracle)_service, timeout=60\.0\)", r"timeout=60\.0",
@@ -114,6 +115,15 @@ REVIEWED = [
     (EXP + "ros_driver.py", r"self\.verdict_log\.wait\(", r"def wait\(self, count, timeout=2\.0\)", "2 s"),
     (EXP + "ros_driver.py", r"subprocess\.run\(\[\"rosbag\", \"play\"", r"check=True, timeout=ROSBAG_PLAY_TIMEOUT\)",
      "subprocess.TimeoutExpired naming the command"),
+    (EXP + "multibag.py", r"subprocess\.Popen\(argv", r"def start_part", "not a wait: starts a part"),
+    (EXP + "multibag.py", r"subprocess\.TimeoutExpired", r"TimeoutExpired", "the deadline's exception, not a call"),
+    (EXP + "multibag.py", r"proc\.wait\(timeout=STOP_TIMEOUT\)", r"STOP_TIMEOUT = ", "SIGKILL after STOP_TIMEOUT"),
+    (EXP + "multibag.py", r"proc\.wait\(timeout=timeout\)", r"def finish_part\(proc, what, log_path, timeout=PART_TIMEOUT\)",
+     "PART_TIMEOUT: the part stopped, RuntimeError naming its log"),
+    (EXP + "multibag.py", r"while waiting or running:", r"time\.monotonic\(\) - started > timeout",
+     "each part's PART_TIMEOUT: the others stopped, RuntimeError naming its log"),
+    (EXP + "multibag.py", r"while waiting and len\(running\) < jobs:", r"waiting\.pop\(0\)",
+     "not a wait: starts the next parts"),
     (EXP + "fault_driver.py", r"while time\.monotonic\(\) < deadline and not rospy\.is_shutdown\(\):",
      r"deadline = time\.monotonic\(\) \+ timeout", "NodeHealth.wait_up: False"),
     (EXP + "fault_driver.py", r"self\.join\(self\.ready_timeout\)", r"ready_timeout=120\.0", "the injector's ready_timeout"),

@@ -26,7 +26,7 @@ from .grid import multibag_spec, scene_spec
 from .causes import NO_GRASP, NO_SEALABLE_PATCH
 from .report import oracle_cause
 from .session import CONTROLLER_ORACLE_TIMEOUT
-from .strategy_listener import NoSealablePatch, StrategyListener, independent_outcome, ranked_grasps
+from .strategy_listener import NoSealablePatch, StrategyListener, independent_outcome, is_complete, ranked_grasps
 
 TRUTH_TOPIC = "/scene_truth"
 VERDICT_TOPIC = "/bag_sim_oracle/verdicts"
@@ -144,14 +144,15 @@ class TrialDriver:
                     raise RuntimeError(f"oracle never learned scene {scene_id} within {timeout:g} s")
                 time.sleep(0.05)
 
-    def wait_for_subscribers(self, timeout=60.0):
-        """The camera topics need their consumers before the first frame is worth sending."""
+    def wait_for_subscribers(self, timeout=60.0, colour=True):
+        """The camera topics need their consumers before the first frame is worth sending.
+        colour: a node reads the colour image (the detector); without one only the cloud's."""
         deadline = time.monotonic() + timeout
         points = self.pubs[ros_io.TOPICS["points"]]
         color = self.pubs[ros_io.TOPICS["color"]]
         while time.monotonic() < deadline and not rospy.is_shutdown():
             # One connection per subscribing process: the nodelet manager, the detector.
-            if points.get_num_connections() >= 1 and color.get_num_connections() >= 1:
+            if points.get_num_connections() >= 1 and (color.get_num_connections() >= 1 or not colour):
                 return True
             time.sleep(0.2)
         return False
@@ -176,10 +177,38 @@ class TrialDriver:
             self.cam = d435(self.width, self.height, extrinsics=ex)
         return self.cam
 
-    def publish_scene(self, scene_id, scene, frame):
+    def publish_scene(self, scene_id, scene, seed):
+        """Announces the scene (its camera, then its truth), renders its first frame while the
+        oracle rebuilds the scene, and publishes the frame once the oracle knows it.
+        Returns (frame, (stamp, t_sent))."""
+        cam = self.use_scene_camera(scene)
         self.truth_pub.publish(ros_io.truth_msg(scene, scene_id, rospy.Time.now().to_sec()))
+        frame = render(scene, cam, seed=seed)
         self.wait_for_oracle_scene(scene_id)
-        return self.publish_frame(frame)
+        return frame, self.publish_frame(frame)
+
+    def send_frames(self, scene_id, scene, seed, fused):
+        """The scene's first frame and, when `fused`, its further noisy views. Each further
+        view is rendered, then sent once the strategies that read the frame before have
+        answered it (every strategy the first frame, the fused ones a later one) or frame_gap
+        s after the render: no frame waits in a queue behind another, none is dropped.
+        Returns (first frame, stamps sent, t_sent of the first)."""
+        frame, (key, t_sent) = self.publish_scene(scene_id, scene, seed)
+        keys = [key]
+        for i in range(1, self.fusion_frames if fused else 1):
+            view = render(scene, self.cam, seed=seed * 1000 + i)
+            self.wait_answered(keys[-1], list(self.listeners) if i == 1 else self.fused, self.frame_gap)
+            keys.append(self.publish_frame(view)[0])
+        return frame, keys, t_sent
+
+    def wait_answered(self, key, strategies, timeout):
+        """True once each of `strategies` answered frame `key`; False after `timeout` s."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            if all(self.listeners[s].answered(key) for s in strategies):
+                return True
+            time.sleep(0.005)
+        return False
 
     def publish_frame(self, frame):
         stamp = rospy.Time.now()
@@ -206,9 +235,7 @@ class TrialDriver:
                     if pose is None:
                         continue
                     latency = None if use_arrival else 1000.0 * (arrival - self.sent_at.get(key, t_sent))
-                    # Pose and candidates travel on two topics; wait for both. A frame where
-                    # seal_aware predicts no seal has no pose to wait for.
-                    if cands is not None or isinstance(pose, NoSealablePatch):
+                    if is_complete(pose, cands):
                         results[s] = (pose, cands, latency)
                     else:
                         pose_only[s] = (pose, None, latency)
@@ -261,13 +288,9 @@ class TrialDriver:
     def run_trial(self, trial):
         spec = scene_spec(trial)
         scene = build_scene(spec)
-        frame = render(scene, self.use_scene_camera(scene), seed=trial.seed)
-        key, t_sent = self.publish_scene(trial.scene_id, scene, frame)
-        keys = [key]
         # Fused strategies need several noisy views of the same static scene.
-        for i in range(1, self.fusion_frames if self.fused else 1):
-            time.sleep(self.frame_gap)
-            keys.append(self.publish_frame(render(scene, self.cam, seed=trial.seed * 1000 + i))[0])
+        frame, keys, t_sent = self.send_frames(trial.scene_id, scene, trial.seed, bool(self.fused))
+        key = keys[0]
         keys_for = {s: [keys[-1]] if s in self.fused else [key] for s in self.listeners}
         answers = self.collect_poses([key], t_sent, keys_for=keys_for)
         for listener in self.listeners.values():
@@ -278,11 +301,8 @@ class TrialDriver:
 
     def perceive(self, scene_id, scene, strategy, seed):
         """One perception of `scene` by `strategy` (its fused frames included)."""
-        key, t_sent = self.publish_scene(scene_id, scene, render(scene, self.use_scene_camera(scene), seed=seed))
-        keys = [key]
-        for i in range(1, self.fusion_frames if strategy in self.fused else 1):
-            time.sleep(self.frame_gap)
-            keys.append(self.publish_frame(render(scene, self.cam, seed=seed * 1000 + i))[0])
+        _, keys, t_sent = self.send_frames(scene_id, scene, seed, strategy in self.fused)
+        key = keys[0]
         answer = self.collect_poses([key], t_sent, keys_for={s: [keys[-1]] for s in self.listeners})[strategy] \
             if strategy in self.fused else self.collect_poses([key], t_sent)[strategy]
         for listener in self.listeners.values():

@@ -66,9 +66,25 @@ def _reaped(proc):
 
 
 def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+    return free_ports(1)[0]
+
+
+def free_ports(count):
+    """`count` distinct free ports: all held open together while the kernel picks them."""
+    socks = [socket.socket() for _ in range(count)]
+    try:
+        for s in socks:
+            s.bind(("127.0.0.1", 0))
+        return [s.getsockname()[1] for s in socks]
+    finally:
+        for s in socks:
+            s.close()
+
+
+def reads_colour(strategies):
+    """Whether a node of these strategies' session subscribes to the camera's colour image (the
+    detector does, for a strategy that takes its boxes)."""
+    return any(to.endswith("/color/image_raw") for n in session_nodes(strategies, 1) for _, to in n.remaps)
 
 
 class Session:
@@ -84,14 +100,14 @@ class Session:
         self.procs.append((name, proc, log))
         return proc
 
-    def start(self, own_master=True):
-        """own_master: start roscore on a free port (False: use $ROS_MASTER_URI's, as in a rostest)."""
+    def start(self, own_master=True, port=0):
+        """own_master: start roscore on `port` (0: a free one; False: use $ROS_MASTER_URI's, as in a rostest)."""
         os.environ["ROS_HOME"] = str(self.log_dir)
         # Python nodes run `env python3`: the interpreter running this (the venv, which
         # sees Debian's rospy through --system-site-packages) must come first on PATH.
         os.environ["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), "/usr/bin", os.environ["PATH"]])
         if own_master:
-            port = free_port()
+            port = port or free_port()
             os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
             self._spawn("roscore", ["roscore", "-p", str(port)])
             self._wait_for_master()

@@ -26,6 +26,12 @@ def independent_outcome(verdicts, result, model="lip"):
     return success, cause
 
 
+def is_complete(pose, candidates):
+    """Whether a frame's answer is whole: pose and candidates travel on two topics, so both;
+    a frame where seal_aware predicts no seal has no pose to wait for."""
+    return pose is not None and (candidates is not None or isinstance(pose, NoSealablePatch))
+
+
 class NoSealablePatch:
     """A frame's answer from a strategy that predicts the seal and predicts that no candidate
     seals: its candidates and their reasons, and no pose."""
@@ -87,6 +93,10 @@ class StrategyListener:
             if not any(t.valid for t in terms.candidates):
                 return NoSealablePatch(cands, terms, None), None, arrival
             return pose, only_valid(cands, terms), arrival
+
+    def answered(self, key):
+        """Whether frame `key` has its whole answer here (is_complete)."""
+        return is_complete(*self.get(key)[:2])
 
     def forget_before(self, key):
         with self.lock:

@@ -14,7 +14,9 @@ Cell geometry (also in config/camera_extrinsics.yaml and the README):
 A scene is fully described by a JSON-serialisable `spec` dict; `build_scene(spec)` is
 deterministic, so the ground-truth topic only needs to carry the spec.
 """
+import copy
 import json
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -25,6 +27,10 @@ from .config import load_physics
 
 # Board edge length as a fraction of the bag outline it carries (see build_scene).
 PLATFORM_FRACTION = 0.8
+# Bags kept built (bag meshes of the last few scenes): a multi-bag table rebuilt after each
+# pick, with one bag fewer, builds none of its bags again.
+BAG_CACHE_SIZE = 16
+_BAG_CACHE = OrderedDict()
 from .bag import (PART_TABLE, PART_PLATFORM, PART_DISTRACTOR, PART_STONE, COLOURS)
 from .geometry import (rot_x, rot_y, rot_z, make_T, apply_T, box_mesh, ellipsoid_mesh,
                        cylinder_mesh, face_normals, rest_rotation)
@@ -243,6 +249,21 @@ def make_scene(seed=0, size="big", tilt_deg=0.0, orientation_deg=0.0, **kw):
                                    orientation_deg=orientation_deg, **kw))
 
 
+def _built_bag(size, colour, seed, resolution, flange, flange_droop):
+    """bagmod.make_bag, reused: the same arguments under the same physics give identical bytes
+    (make_bag's contract), so the key holds both. A deep copy is handed out because the scene
+    reassigns the mesh's arrays (tubing settling)."""
+    key = json.dumps([size, colour, int(seed), resolution, flange, flange_droop, load_physics()],
+                     sort_keys=True, default=str)
+    if key not in _BAG_CACHE:
+        _BAG_CACHE[key] = bagmod.make_bag(size, colour, seed, resolution=resolution, flange=flange,
+                                          flange_droop=flange_droop)
+        while len(_BAG_CACHE) > BAG_CACHE_SIZE:
+            _BAG_CACHE.popitem(last=False)
+    _BAG_CACHE.move_to_end(key)
+    return copy.deepcopy(_BAG_CACHE[key])
+
+
 def build_scene(spec):
     """Deterministic scene from a spec (dict or JSON string)."""
     if isinstance(spec, str):
@@ -255,8 +276,7 @@ def build_scene(spec):
     flange = load_physics()["flange"] if int(spec.get("version", 1)) >= 2 else None
     for bi, b in enumerate(spec["bags"]):
         facing_up = b.get("facing", "up") != "down"
-        bm = bagmod.make_bag(b["size"], b["colour"], b["seed"], resolution=res, flange=flange,
-                             flange_droop=-1.0 if facing_up else 1.0)
+        bm = _built_bag(b["size"], b["colour"], b["seed"], res, flange, -1.0 if facing_up else 1.0)
         if b.get("facing", "up") == "down":
             bm = bagmod.flipped(bm)
         colour = COLOURS[b["colour"]]
