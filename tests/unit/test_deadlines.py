@@ -118,8 +118,6 @@ REVIEWED = [
     (EXP + "multibag.py", r"subprocess\.Popen\(argv", r"def start_part", "not a wait: starts a part"),
     (EXP + "multibag.py", r"subprocess\.TimeoutExpired", r"TimeoutExpired", "the deadline's exception, not a call"),
     (EXP + "multibag.py", r"proc\.wait\(timeout=STOP_TIMEOUT\)", r"STOP_TIMEOUT = ", "SIGKILL after STOP_TIMEOUT"),
-    (EXP + "multibag.py", r"proc\.wait\(timeout=timeout\)", r"def finish_part\(proc, what, log_path, timeout=PART_TIMEOUT\)",
-     "PART_TIMEOUT: the part stopped, RuntimeError naming its log"),
     (EXP + "multibag.py", r"while waiting or running:", r"time\.monotonic\(\) - started > timeout",
      "each part's PART_TIMEOUT: the others stopped, RuntimeError naming its log"),
     (EXP + "multibag.py", r"while waiting and len\(running\) < jobs:", r"waiting\.pop\(0\)",

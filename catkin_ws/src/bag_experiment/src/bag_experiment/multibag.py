@@ -92,18 +92,6 @@ def _failed(what, log_path, why):
     return RuntimeError(f"{what} {why}; see {log_path}")
 
 
-def finish_part(proc, what, log_path, timeout=PART_TIMEOUT):
-    """Waits for a part started with start_part: RuntimeError (the part stopped) if it runs
-    past `timeout` s or exits non-zero."""
-    try:
-        code = proc.wait(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        stop_parts([proc])
-        raise _failed(what, log_path, f"ran past {timeout:g} s")
-    if code != 0:
-        raise _failed(what, log_path, f"exited {code}")
-
-
 def run_parts(commands, jobs, timeout=PART_TIMEOUT, on_done=None):
     """Runs each (argv, log path) as a subprocess, at most `jobs` at once, started in order. A
     part that exits non-zero or runs past `timeout` s (or an interrupt) stops the others:

@@ -189,23 +189,26 @@ class TrialDriver:
 
     def send_frames(self, scene_id, scene, seed, fused):
         """The scene's first frame and, when `fused`, its further noisy views. Each further
-        view is rendered, then sent once the strategies that read the frame before have
-        answered it (every strategy the first frame, the fused ones a later one) or frame_gap
-        s after the render: no frame waits in a queue behind another, none is dropped.
+        view is rendered, then sent once every strategy answered the first frame and the
+        fused ones the frame before, or frame_gap s after the render (the pace without
+        answers): no frame a strategy still needs waits in a queue behind a newer one.
         Returns (first frame, stamps sent, t_sent of the first)."""
         frame, (key, t_sent) = self.publish_scene(scene_id, scene, seed)
         keys = [key]
         for i in range(1, self.fusion_frames if fused else 1):
             view = render(scene, self.cam, seed=seed * 1000 + i)
-            self.wait_answered(keys[-1], list(self.listeners) if i == 1 else self.fused, self.frame_gap)
+            needed = {s: key for s in self.listeners}
+            needed.update({s: keys[-1] for s in self.fused})
+            self.wait_answered(needed, self.frame_gap)
             keys.append(self.publish_frame(view)[0])
         return frame, keys, t_sent
 
-    def wait_answered(self, key, strategies, timeout):
-        """True once each of `strategies` answered frame `key`; False after `timeout` s."""
+    def wait_answered(self, needed, timeout):
+        """True once each strategy answered its frame in `needed` ({strategy: stamp}); False
+        after `timeout` s."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline and not rospy.is_shutdown():
-            if all(self.listeners[s].answered(key) for s in strategies):
+            if all(self.listeners[s].answered(key) for s, key in needed.items()):
                 return True
             time.sleep(0.005)
         return False
