@@ -25,8 +25,9 @@ from bag_sim.scene import build_scene
 from .grid import multibag_spec, scene_spec
 from .causes import NO_GRASP, NO_SEALABLE_PATCH
 from .report import oracle_cause
-from .session import CONTROLLER_ORACLE_TIMEOUT
-from .strategy_listener import NoSealablePatch, StrategyListener, independent_outcome, is_complete, ranked_grasps
+from .session import CONTROLLER_ORACLE_TIMEOUT, preprocess_node
+from .strategy_listener import (FramesRead, NoSealablePatch, StrategyListener, independent_outcome, is_complete,
+                                ranked_grasps)
 
 TRUTH_TOPIC = "/scene_truth"
 VERDICT_TOPIC = "/bag_sim_oracle/verdicts"
@@ -107,6 +108,7 @@ class TrialDriver:
             raise ValueError(f"pick_timeout {pick_timeout:g} s must exceed {most} contacts x the controller's "
                              f"oracle_timeout {CONTROLLER_ORACLE_TIMEOUT:g} s")
         self.fused, self.fusion_frames, self.frame_gap = set(fused), fusion_frames, frame_gap
+        self.fused_inputs, self.reads = {preprocess_node(s) for s in self.fused}, FramesRead()
         self.sent_at = {}
         self._exclusion_pubs = {}
         self.pose_timeout = pose_timeout
@@ -178,9 +180,8 @@ class TrialDriver:
         return self.cam
 
     def publish_scene(self, scene_id, scene, seed):
-        """Announces the scene (its camera, then its truth), renders its first frame while the
-        oracle rebuilds the scene, and publishes the frame once the oracle knows it.
-        Returns (frame, (stamp, t_sent))."""
+        """Announces the scene (camera, truth), renders its first frame while the oracle rebuilds
+        the scene, publishes it once the oracle knows it. Returns (frame, (stamp, t_sent))."""
         cam = self.use_scene_camera(scene)
         self.truth_pub.publish(ros_io.truth_msg(scene, scene_id, rospy.Time.now().to_sec()))
         frame = render(scene, cam, seed=seed)
@@ -190,29 +191,31 @@ class TrialDriver:
     def send_frames(self, scene_id, scene, seed, fused):
         """The scene's first frame and, when `fused`, its further noisy views. Each further
         view is rendered, then sent once every strategy answered the first frame and the
-        fused ones the frame before, or frame_gap s after the render (the pace without
-        answers): no frame a strategy still needs waits in a queue behind a newer one.
+        fused ones the view before (or frame_gap s after the render), and once the fused
+        Preprocess read the view before (or pose_timeout s): none is lost in its queue.
         Returns (first frame, stamps sent, t_sent of the first)."""
+        self.reads.clear()
         frame, (key, t_sent) = self.publish_scene(scene_id, scene, seed)
         keys = [key]
         for i in range(1, self.fusion_frames if fused else 1):
             view = render(scene, self.cam, seed=seed * 1000 + i)
-            needed = {s: key for s in self.listeners}
-            needed.update({s: keys[-1] for s in self.fused})
-            self.wait_answered(needed, self.frame_gap)
+            needed = {s: keys[-1] if s in self.fused else key for s in self.listeners}
+            self.wait_until(lambda: all(self.listeners[s].answered(k) for s, k in needed.items()), self.frame_gap)
+            # The fused Preprocess holds one waiting frame: it must have read the view before
+            # (it traces every frame it read, whatever the outcome), or that view is lost.
+            last = keys[-1]
+            self.wait_until(lambda: all(self.reads.read(node, last) for node in self.fused_inputs), self.pose_timeout)
             keys.append(self.publish_frame(view)[0])
         return frame, keys, t_sent
 
-    def wait_answered(self, needed, timeout):
-        """True once each strategy answered its frame in `needed` ({strategy: stamp}); False
-        after `timeout` s."""
+    def wait_until(self, ready, timeout):
+        """True once ready(); False after `timeout` s."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline and not rospy.is_shutdown():
-            if all(self.listeners[s].answered(key) for s, key in needed.items()):
+            if ready():
                 return True
             time.sleep(0.005)
         return False
-
     def publish_frame(self, frame):
         stamp = rospy.Time.now()
         msgs = ros_io.frame_msgs(frame, stamp.to_sec())
@@ -315,7 +318,6 @@ class TrialDriver:
 
     def exclusion_publishers(self, strategy):
         """(exclude, clear_exclusions) publishers of the Preprocess nodelet feeding `strategy`."""
-        from .session import preprocess_node
         node = preprocess_node(strategy)
         if node not in self._exclusion_pubs:
             self._exclusion_pubs[node] = (rospy.Publisher(f"/{node}/exclude", PointStamped, queue_size=10),

@@ -6,7 +6,7 @@ import time
 from types import SimpleNamespace
 
 import rospy
-from bag_msgs.msg import GraspCandidates, SealAwareCandidates
+from bag_msgs.msg import GraspCandidates, SealAwareCandidates, StageTrace
 from geometry_msgs.msg import PoseStamped
 
 from bag_sim.judge import feedback_outcome
@@ -103,6 +103,27 @@ class StrategyListener:
             for d in (self.poses, self.candidates, self.terms, self.arrival):
                 for k in [k for k in d if k < key]:
                     del d[k]
+
+
+class FramesRead:
+    """Which node read which frame: bag_perception's nodelets trace every frame they read on
+    /perception_trace (stage = node name, stamp = the frame's), whatever the outcome."""
+
+    def __init__(self):
+        self.lock, self.seen = threading.Lock(), set()
+        rospy.Subscriber("/perception_trace", StageTrace, self._on_trace, queue_size=100)
+
+    def _on_trace(self, msg):
+        with self.lock:
+            self.seen.add((msg.stage.lstrip("/"), msg.header.stamp.to_nsec()))
+
+    def read(self, node, key):
+        with self.lock:
+            return (node, key) in self.seen
+
+    def clear(self):
+        with self.lock:
+            self.seen = set()
 
 
 def ranked_grasps(candidates):
