@@ -32,6 +32,7 @@ from .strategy_listener import (FramesRead, NoSealablePatch, StrategyListener, i
 TRUTH_TOPIC = "/scene_truth"
 VERDICT_TOPIC = "/bag_sim_oracle/verdicts"
 ROSBAG_PLAY_TIMEOUT = 120.0  # s; a recorded scene plays for a few seconds
+VIEW_READ_TIMEOUT = 1.0  # s for the fused Preprocess to read a view (~0.1 s; a killed one stays down longer)
 
 
 class CallTimeout(rospy.ServiceException):
@@ -192,7 +193,7 @@ class TrialDriver:
         """The scene's first frame and, when `fused`, its further noisy views. Each further
         view is rendered, then sent once every strategy answered the first frame and the
         fused ones the view before (or frame_gap s after the render), and once the fused
-        Preprocess read the view before (or pose_timeout s): none is lost in its queue.
+        Preprocess read the view before (or VIEW_READ_TIMEOUT s): none is lost in its queue.
         Returns (first frame, stamps sent, t_sent of the first)."""
         self.reads.clear()
         frame, (key, t_sent) = self.publish_scene(scene_id, scene, seed)
@@ -204,7 +205,7 @@ class TrialDriver:
             # The fused Preprocess holds one waiting frame: it must have read the view before
             # (it traces every frame it read, whatever the outcome), or that view is lost.
             last = keys[-1]
-            self.wait_until(lambda: all(self.reads.read(node, last) for node in self.fused_inputs), self.pose_timeout)
+            self.wait_until(lambda: all(self.reads.read(node, last) for node in self.fused_inputs), VIEW_READ_TIMEOUT)
             keys.append(self.publish_frame(view)[0])
         return frame, keys, t_sent
 
