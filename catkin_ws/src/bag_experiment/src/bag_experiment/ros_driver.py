@@ -25,12 +25,14 @@ from bag_sim.scene import build_scene
 from .grid import multibag_spec, scene_spec
 from .causes import NO_GRASP, NO_SEALABLE_PATCH
 from .report import oracle_cause
-from .session import CONTROLLER_ORACLE_TIMEOUT
-from .strategy_listener import NoSealablePatch, StrategyListener, independent_outcome, ranked_grasps
+from .session import CONTROLLER_ORACLE_TIMEOUT, preprocess_node
+from .strategy_listener import (FramesRead, NoSealablePatch, StrategyListener, independent_outcome, is_complete,
+                                ranked_grasps)
 
 TRUTH_TOPIC = "/scene_truth"
 VERDICT_TOPIC = "/bag_sim_oracle/verdicts"
 ROSBAG_PLAY_TIMEOUT = 120.0  # s; a recorded scene plays for a few seconds
+VIEW_READ_TIMEOUT = 1.0  # s for the fused Preprocess to read a view (~0.1 s; a killed one stays down longer)
 
 
 class CallTimeout(rospy.ServiceException):
@@ -107,6 +109,7 @@ class TrialDriver:
             raise ValueError(f"pick_timeout {pick_timeout:g} s must exceed {most} contacts x the controller's "
                              f"oracle_timeout {CONTROLLER_ORACLE_TIMEOUT:g} s")
         self.fused, self.fusion_frames, self.frame_gap = set(fused), fusion_frames, frame_gap
+        self.fused_inputs, self.reads = {preprocess_node(s) for s in self.fused}, FramesRead()
         self.sent_at = {}
         self._exclusion_pubs = {}
         self.pose_timeout = pose_timeout
@@ -144,14 +147,15 @@ class TrialDriver:
                     raise RuntimeError(f"oracle never learned scene {scene_id} within {timeout:g} s")
                 time.sleep(0.05)
 
-    def wait_for_subscribers(self, timeout=60.0):
-        """The camera topics need their consumers before the first frame is worth sending."""
+    def wait_for_subscribers(self, timeout=60.0, colour=True):
+        """The camera topics need their consumers before the first frame is worth sending.
+        colour: a node reads the colour image (the detector); without one only the cloud's."""
         deadline = time.monotonic() + timeout
         points = self.pubs[ros_io.TOPICS["points"]]
         color = self.pubs[ros_io.TOPICS["color"]]
         while time.monotonic() < deadline and not rospy.is_shutdown():
             # One connection per subscribing process: the nodelet manager, the detector.
-            if points.get_num_connections() >= 1 and color.get_num_connections() >= 1:
+            if points.get_num_connections() >= 1 and (color.get_num_connections() >= 1 or not colour):
                 return True
             time.sleep(0.2)
         return False
@@ -176,11 +180,43 @@ class TrialDriver:
             self.cam = d435(self.width, self.height, extrinsics=ex)
         return self.cam
 
-    def publish_scene(self, scene_id, scene, frame):
+    def publish_scene(self, scene_id, scene, seed):
+        """Announces the scene (camera, truth), renders its first frame while the oracle rebuilds
+        the scene, publishes it once the oracle knows it. Returns (frame, (stamp, t_sent))."""
+        cam = self.use_scene_camera(scene)
         self.truth_pub.publish(ros_io.truth_msg(scene, scene_id, rospy.Time.now().to_sec()))
+        frame = render(scene, cam, seed=seed)
         self.wait_for_oracle_scene(scene_id)
-        return self.publish_frame(frame)
+        return frame, self.publish_frame(frame)
 
+    def send_frames(self, scene_id, scene, seed, fused):
+        """The scene's first frame and, when `fused`, its further noisy views. Each further
+        view is rendered, then sent once every strategy answered the first frame and the
+        fused ones the view before (or frame_gap s after the render), and once the fused
+        Preprocess read the view before (or VIEW_READ_TIMEOUT s): none is lost in its queue.
+        Returns (first frame, stamps sent, t_sent of the first)."""
+        self.reads.clear()
+        frame, (key, t_sent) = self.publish_scene(scene_id, scene, seed)
+        keys = [key]
+        for i in range(1, self.fusion_frames if fused else 1):
+            view = render(scene, self.cam, seed=seed * 1000 + i)
+            needed = {s: keys[-1] if s in self.fused else key for s in self.listeners}
+            self.wait_until(lambda: all(self.listeners[s].answered(k) for s, k in needed.items()), self.frame_gap)
+            # The fused Preprocess holds one waiting frame: it must have read the view before
+            # (it traces every frame it read, whatever the outcome), or that view is lost.
+            last = keys[-1]
+            self.wait_until(lambda: all(self.reads.read(node, last) for node in self.fused_inputs), VIEW_READ_TIMEOUT)
+            keys.append(self.publish_frame(view)[0])
+        return frame, keys, t_sent
+
+    def wait_until(self, ready, timeout):
+        """True once ready(); False after `timeout` s."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            if ready():
+                return True
+            time.sleep(0.005)
+        return False
     def publish_frame(self, frame):
         stamp = rospy.Time.now()
         msgs = ros_io.frame_msgs(frame, stamp.to_sec())
@@ -206,9 +242,7 @@ class TrialDriver:
                     if pose is None:
                         continue
                     latency = None if use_arrival else 1000.0 * (arrival - self.sent_at.get(key, t_sent))
-                    # Pose and candidates travel on two topics; wait for both. A frame where
-                    # seal_aware predicts no seal has no pose to wait for.
-                    if cands is not None or isinstance(pose, NoSealablePatch):
+                    if is_complete(pose, cands):
                         results[s] = (pose, cands, latency)
                     else:
                         pose_only[s] = (pose, None, latency)
@@ -261,13 +295,9 @@ class TrialDriver:
     def run_trial(self, trial):
         spec = scene_spec(trial)
         scene = build_scene(spec)
-        frame = render(scene, self.use_scene_camera(scene), seed=trial.seed)
-        key, t_sent = self.publish_scene(trial.scene_id, scene, frame)
-        keys = [key]
         # Fused strategies need several noisy views of the same static scene.
-        for i in range(1, self.fusion_frames if self.fused else 1):
-            time.sleep(self.frame_gap)
-            keys.append(self.publish_frame(render(scene, self.cam, seed=trial.seed * 1000 + i))[0])
+        frame, keys, t_sent = self.send_frames(trial.scene_id, scene, trial.seed, bool(self.fused))
+        key = keys[0]
         keys_for = {s: [keys[-1]] if s in self.fused else [key] for s in self.listeners}
         answers = self.collect_poses([key], t_sent, keys_for=keys_for)
         for listener in self.listeners.values():
@@ -278,11 +308,8 @@ class TrialDriver:
 
     def perceive(self, scene_id, scene, strategy, seed):
         """One perception of `scene` by `strategy` (its fused frames included)."""
-        key, t_sent = self.publish_scene(scene_id, scene, render(scene, self.use_scene_camera(scene), seed=seed))
-        keys = [key]
-        for i in range(1, self.fusion_frames if strategy in self.fused else 1):
-            time.sleep(self.frame_gap)
-            keys.append(self.publish_frame(render(scene, self.cam, seed=seed * 1000 + i))[0])
+        _, keys, t_sent = self.send_frames(scene_id, scene, seed, strategy in self.fused)
+        key = keys[0]
         answer = self.collect_poses([key], t_sent, keys_for={s: [keys[-1]] for s in self.listeners})[strategy] \
             if strategy in self.fused else self.collect_poses([key], t_sent)[strategy]
         for listener in self.listeners.values():
@@ -292,7 +319,6 @@ class TrialDriver:
 
     def exclusion_publishers(self, strategy):
         """(exclude, clear_exclusions) publishers of the Preprocess nodelet feeding `strategy`."""
-        from .session import preprocess_node
         node = preprocess_node(strategy)
         if node not in self._exclusion_pubs:
             self._exclusion_pubs[node] = (rospy.Publisher(f"/{node}/exclude", PointStamped, queue_size=10),

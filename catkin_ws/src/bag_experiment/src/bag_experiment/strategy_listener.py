@@ -6,7 +6,7 @@ import time
 from types import SimpleNamespace
 
 import rospy
-from bag_msgs.msg import GraspCandidates, SealAwareCandidates
+from bag_msgs.msg import GraspCandidates, SealAwareCandidates, StageTrace
 from geometry_msgs.msg import PoseStamped
 
 from bag_sim.judge import feedback_outcome
@@ -24,6 +24,12 @@ def independent_outcome(verdicts, result, model="lip"):
         return bool(result.success), result.cause
     success, cause, _ = feedback_outcome(judged)
     return success, cause
+
+
+def is_complete(pose, candidates):
+    """Whether a frame's answer is whole: pose and candidates travel on two topics, so both;
+    a frame where seal_aware predicts no seal has no pose to wait for."""
+    return pose is not None and (candidates is not None or isinstance(pose, NoSealablePatch))
 
 
 class NoSealablePatch:
@@ -88,11 +94,36 @@ class StrategyListener:
                 return NoSealablePatch(cands, terms, None), None, arrival
             return pose, only_valid(cands, terms), arrival
 
+    def answered(self, key):
+        """Whether frame `key` has its whole answer here (is_complete)."""
+        return is_complete(*self.get(key)[:2])
+
     def forget_before(self, key):
         with self.lock:
             for d in (self.poses, self.candidates, self.terms, self.arrival):
                 for k in [k for k in d if k < key]:
                     del d[k]
+
+
+class FramesRead:
+    """Which node read which frame: bag_perception's nodelets trace every frame they read on
+    /perception_trace (stage = node name, stamp = the frame's), whatever the outcome."""
+
+    def __init__(self):
+        self.lock, self.seen = threading.Lock(), set()
+        rospy.Subscriber("/perception_trace", StageTrace, self._on_trace, queue_size=100)
+
+    def _on_trace(self, msg):
+        with self.lock:
+            self.seen.add((msg.stage.lstrip("/"), msg.header.stamp.to_nsec()))
+
+    def read(self, node, key):
+        with self.lock:
+            return (node, key) in self.seen
+
+    def clear(self):
+        with self.lock:
+            self.seen = set()
 
 
 def ranked_grasps(candidates):
