@@ -12,11 +12,11 @@ held_out:
   - random small
   - random big
 log_likelihood:
-  fit: -126.196
-  held_out: -46.156
+  fit: -117.324
+  held_out: -40.778
 mean_abs_error_points:
-  fit: 30.21
-  held_out: 18.8
+  fit: 27.43
+  held_out: 15.94
 fitted:
   bag.freeze_expansion:
     value: 1.09
