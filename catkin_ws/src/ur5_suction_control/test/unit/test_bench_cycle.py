@@ -27,3 +27,15 @@ def test_line_bound_keeps_the_slow_speed_near_the_bag():
            "slow_speed": 0.05, "slow_at_end": True}
     t = bench_cycle.lower_bound(seg, LIMITS)
     assert 0.02 / 0.05 + 0.37 < t < 0.02 / 0.05 + 0.45
+
+
+def test_a_segment_at_rest_is_counted_apart_not_compared():
+    # The return after a place at the home pose moves nothing: it has no lower bound, so it
+    # is counted as "no move" and kept out of the ratios; a real move is compared.
+    rest = {"name": "home", "cartesian": False, "duration": 0.008, "path": [[1.0] * 6, [1.0] * 6]}
+    move = {"name": "place", "cartesian": False, "duration": 1.3, "path": [[0.0] * 6, [2.0] + [0.0] * 5]}
+    data = {"limits": LIMITS, "grasps": [{"segments": [move, rest]}, {"segments": [move, rest]}]}
+    rows, resting = bench_cycle.segment_rows(data)
+    assert resting == {"home": 2}
+    assert list(rows) == ["place"] and len(rows["place"]) == 2
+    assert rows["place"][0][0] / rows["place"][0][1] == pytest.approx(1.3 / (2.0 / 3.0 + 0.6), rel=0.01)
