@@ -17,6 +17,6 @@ seal_edge_pixels: 2.0
 # The approach along the rim plane's normal, not turned toward the table normal: the
 # cup's spring push tangential to the support is held by the platform's stop, but a cup
 # already turned off the surface has less of its angular tolerance left for the bag's
-# rocking under the push. Dev seeds (seal_aware_check --tilt 20, 5 frames, 3 attempts):
-# 16 of 24 with a 15 deg turn, 24 of 24 without; at 30 deg 14 and 15 of 24.
+# rocking under the push. Dev seeds (seal_aware_check --tilt 20 and --tilt 30, 5 frames,
+# 3 attempts): 24 of 24 with a 15 deg turn and without, at both tilts.
 seal_max_approach_tilt: 0.0
