@@ -164,19 +164,25 @@ def test_a_push_near_the_curved_end_of_a_small_bag_slips_it_but_not_at_the_centr
     assert not ok["end"][0] and "slides the bag" in ok["end"][1]
 
 
+def _tubing_past_the_platform():
+    """A small bag on a 30 deg platform whose tubing drapes past the board's edge: physics,
+    scene, bag, support normal, the bag object's tubing vertex indices."""
+    from bag_sim.bag import PART_TUBE
+    scene = make_scene(3, size="small", tilt_deg=30)
+    bag = scene.bags[0]
+    obj = scene.objects[bag.object_index]
+    n_s = bag.support_normal / np.linalg.norm(bag.support_normal)
+    return load_physics(), scene, bag, n_s, np.unique(obj.F[obj.parts == PART_TUBE])
+
+
 def test_the_push_rocks_a_bag_on_its_body_not_on_tubing_draped_past_the_platform():
     # On a 30 deg platform this bag's tubing drapes past the board's edge, below the support
     # plane: the lowest point along the support normal is tubing, which bends and holds
     # nothing up. The rocking contact is on the body, so a 7 N push at the body's centre
     # along the surface normal has a moment arm within the body and does not tip the bag.
-    from bag_sim.bag import PART_TUBE
     from bag_sim.ring_hold import _push_off
-    P = load_physics()
-    scene = make_scene(3, size="small", tilt_deg=30)
-    bag = scene.bags[0]
-    obj = scene.objects[bag.object_index]
-    n_s = bag.support_normal / np.linalg.norm(bag.support_normal)
-    assert np.argmin(obj.V @ n_s) in set(np.unique(obj.F[obj.parts == PART_TUBE]))
+    P, scene, bag, n_s, tube = _tubing_past_the_platform()
+    assert np.argmin(scene.objects[bag.object_index].V @ n_s) in set(tube)
     p, n = bag_surface_point(scene, 0, body_center_local(bag.mesh))
     ok, why, nums = _push_off(scene, bag, p, -n, 7.0, bag.mesh.mass * P["hold"]["gravity"], P, 25.0)
     assert ok, why
@@ -187,15 +193,10 @@ def test_the_push_rocks_a_bag_on_its_body_not_on_tubing_draped_past_the_platform
 def test_the_lip_models_support_patch_leaves_out_tubing_hanging_past_the_platform():
     # The same scene under the lip model: the patch the bag rests on is body and seams on the
     # board (within 2 mm of its plane), not the tubing hanging below the board's edge.
-    from bag_sim.bag import PART_TUBE
     from bag_sim.lip_hold import support_patch
-    P = load_physics()
-    scene = make_scene(3, size="small", tilt_deg=30)
-    bag = scene.bags[0]
-    obj = scene.objects[bag.object_index]
-    n_s = bag.support_normal / np.linalg.norm(bag.support_normal)
+    P, scene, bag, n_s, tube_index = _tubing_past_the_platform()
     gap = P["lip_hold"]["support_patch_gap"]
-    tube = obj.V[np.unique(obj.F[obj.parts == PART_TUBE])]
+    tube = scene.objects[bag.object_index].V[tube_index]
     assert ((tube - bag.contact_world) @ n_s < -0.01).sum() > 100   # tubing hangs past the board
     patch = support_patch(scene, bag, gap)
     assert len(patch) > 1000
