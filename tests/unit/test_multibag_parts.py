@@ -95,3 +95,17 @@ def test_a_part_past_its_deadline_is_stopped(tmp_path):
     with pytest.raises(RuntimeError, match=r"multibag part 0 .* ran past 1 s; see .*p0\.log"):
         run_parts([_part("import time; time.sleep(60)", tmp_path, "p0")], jobs=1, timeout=1.0)
     assert time.monotonic() - t0 < 10.0
+
+
+def test_a_part_started_with_sigint_ignored_still_stops(tmp_path):
+    # As under a shell's background job (`make experiment &`), which starts commands with
+    # SIGINT ignored: the part inherits SIGINT at its default and stops when asked.
+    import signal
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        t0 = time.monotonic()
+        with pytest.raises(RuntimeError, match=r"ran past 1 s"):
+            run_parts([_part("import time; time.sleep(60)", tmp_path, "p0")], jobs=1, timeout=1.0)
+        assert time.monotonic() - t0 < 10.0
+    finally:
+        signal.signal(signal.SIGINT, previous)

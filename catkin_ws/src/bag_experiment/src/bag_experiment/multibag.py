@@ -69,11 +69,17 @@ def join_parts(out, dirs):
     return read_scenes(Path(out) / SCENES_CSV)
 
 
+def _default_sigint():
+    # A command started in the background by a shell (`make experiment &`) inherits SIGINT
+    # ignored; the part must still hear stop_parts' SIGINT and stop its session.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def start_part(argv, log_path):
     """Starts one part (its output to `log_path`); not a wait."""
     Path(log_path).parent.mkdir(parents=True, exist_ok=True)
     with open(log_path, "w") as log:
-        return subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT)
+        return subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, preexec_fn=_default_sigint)
 
 
 def stop_parts(procs):
