@@ -14,6 +14,7 @@ import yaml
 from bag_experiment.grid import SIZES
 from bag_sim.camera_pose import WORKSPACE_CENTER, optical_pose
 from bag_sim.config import load_physics
+from bag_sim.geometry import make_T, rot_x, rot_y, rot_z
 from bag_sim.scene import random_spec
 
 PKG = Path(__file__).resolve().parents[2] / "catkin_ws" / "src" / "ur5_suction_control"
@@ -25,22 +26,11 @@ BAG_RADIUS = {"big": 0.16, "small": 0.12}   # m: random_spec's clearance radius 
 
 
 def _origin(el):
+    """The 4x4 of an element's URDF <origin> (xyz, rpy as fixed-axis x, y, z turns)."""
     o = el.find("origin")
-    xyz = [float(v) for v in (o.get("xyz", "0 0 0").split() if o is not None else "0 0 0".split())]
-    rpy = [float(v) for v in (o.get("rpy", "0 0 0").split() if o is not None else "0 0 0".split())]
-    r, p, y = rpy
-    Rx = np.array([[1, 0, 0], [0, math.cos(r), -math.sin(r)], [0, math.sin(r), math.cos(r)]])
-    Ry = np.array([[math.cos(p), 0, math.sin(p)], [0, 1, 0], [-math.sin(p), 0, math.cos(p)]])
-    Rz = np.array([[math.cos(y), -math.sin(y), 0], [math.sin(y), math.cos(y), 0], [0, 0, 1]])
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = Rz @ Ry @ Rx, xyz
-    return T
-
-
-def _rot_z(q):
-    T = np.eye(4)
-    T[:2, :2] = [[math.cos(q), -math.sin(q)], [math.sin(q), math.cos(q)]]
-    return T
+    xyz = [float(v) for v in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]
+    r, p, y = (float(v) for v in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split())
+    return make_T(rot_z(y) @ rot_y(p) @ rot_x(r), xyz)
 
 
 def arm_capsules(joints):
@@ -56,7 +46,7 @@ def arm_capsules(joints):
         j = child_of.get(link)
         if j is None:
             break
-        T = T @ _origin(j) @ (_rot_z(joints[j.get("name")]) if j.get("type") == "revolute" else np.eye(4))
+        T = T @ _origin(j) @ (make_T(rot_z(joints[j.get("name")])) if j.get("type") == "revolute" else np.eye(4))
         link = j.find("child").get("link")
     caps = []
     for name, T in frames.items():

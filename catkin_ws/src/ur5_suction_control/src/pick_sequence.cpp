@@ -166,7 +166,7 @@ double travel(const JointVector& a, const JointVector& b, const JointVector& vma
 
 // The place configuration decides the home move too: a joint-space move home from an
 // IK branch far from home's sweeps the arm out of the envelope. So a place solution is
-// accepted only if the move home from it is valid as well (nearest solution first).
+// accepted only if the move home from it is valid as well (shortest carry + return first).
 Status PickSequencer::planPlaceAndHome(PickPlan& p, std::string& step) {
   step = "place";
   Status s = safety_.checkTarget(p.place);
